@@ -54,33 +54,41 @@ def c_controller(out: Path):
 def _with_duration(scenario, duration: float | None):
     if duration is None:
         return scenario
-    return dataclasses.replace(scenario, simulation=dataclasses.replace(scenario.simulation, duration=duration))
+    return dataclasses.replace(
+        scenario, simulation=dataclasses.replace(scenario.simulation, duration=duration)
+    )
 
 
 def identical(a, b) -> bool:
     """Every recorded column equal bit for bit (NaNs compared by class)."""
-    return all(np.array_equal(a.series.data[k], b.series.data[k], equal_nan=True) for k in a.series.data)
+    return all(
+        np.array_equal(a.series.data[k], b.series.data[k], equal_nan=True) for k in a.series.data
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="aerolang-case-study", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(
+        prog="aerolang-case-study", description=__doc__.split("\n\n")[0]
+    )
     parser.add_argument("-o", "--output", type=Path, default=ROOT / "out", help="output directory")
-    parser.add_argument("--duration", type=float, help="seconds to fly (default: the scenario's 120 s)")
+    parser.add_argument(
+        "--duration", type=float, help="seconds to fly (default: the scenario's 120 s)"
+    )
     args = parser.parse_args(argv)
 
     from aerolang.sim.__main__ import ProgressBar, table1
     from aerolang.sim.plots import write_plots
     from aerolang.sim.reference_controller import ReferenceController
     from aerolang.sim.run import simulate
-    from aerolang.sim.scenario import Scenario
-
-    from aerolang.sim.scenario import ScenarioError
+    from aerolang.sim.scenario import Scenario, ScenarioError
 
     out = args.output
     out.mkdir(parents=True, exist_ok=True)
     try:
         rigid = _with_duration(Scenario.from_toml(ROOT / "scenarios" / "rigid.toml"), args.duration)
-        morphing = _with_duration(Scenario.from_toml(ROOT / "scenarios" / "morphing.toml"), args.duration)
+        morphing = _with_duration(
+            Scenario.from_toml(ROOT / "scenarios" / "morphing.toml"), args.duration
+        )
     except ScenarioError as error:
         print(f"aerolang-case-study: error: {error}", file=sys.stderr)
         return 2
@@ -95,24 +103,43 @@ def main(argv: list[str] | None = None) -> int:
         results[name] = simulate(morphing, make(), ProgressBar(name))
 
     print()
-    print(table1({"rigid": results["rigid"], "morphing (AeroLang C)": results["aerolang c (cffi)"]}))
+    print(
+        table1({"rigid": results["rigid"], "morphing (AeroLang C)": results["aerolang c (cffi)"]})
+    )
     print()
     print("the same controller from each backend, and the hand-written one:")
     for name in controllers:
         m = results[name].metrics
-        print(f"  {name:22s} L/D {m.mean_lift_to_drag:.4f}  CL RMSE {m.cl_rmse:.5f}  span {m.mean_span:.4f} m  "
-              f"camber {m.mean_camber:.4f}")
+        print(
+            f"  {name:22s} L/D {m.mean_lift_to_drag:.4f}  CL RMSE {m.cl_rmse:.5f}  span {m.mean_span:.4f} m  "
+            f"camber {m.mean_camber:.4f}"
+        )
     agree = identical(results["aerolang py --exact"], results["aerolang c (cffi)"])
-    print(f"backends agree: Python --exact and C (cffi, -O2) time series are "
-          f"{'bit-identical' if agree else 'DIFFERENT'} over {morphing.n_steps} steps")
-    overhead = {name: r.controller_time / max(r.wall_time - r.controller_time, 1e-12) for name, r in results.items()
-                if r.controller_calls}
-    print("computational overhead (controller step() time / rest of the simulation): "
-          + ", ".join(f"{name} {100 * value:.2f} %" for name, value in overhead.items()))
+    print(
+        f"backends agree: Python --exact and C (cffi, -O2) time series are "
+        f"{'bit-identical' if agree else 'DIFFERENT'} over {morphing.n_steps} steps"
+    )
+    overhead = {
+        name: r.controller_time / max(r.wall_time - r.controller_time, 1e-12)
+        for name, r in results.items()
+        if r.controller_calls
+    }
+    print(
+        "computational overhead (controller step() time / rest of the simulation): "
+        + ", ".join(f"{name} {100 * value:.2f} %" for name, value in overhead.items())
+    )
     for name, result in results.items():
-        result.series.write_csv(out / f"{name.replace(' ', '_').replace('(', '').replace(')', '')}.csv")
-    plots = write_plots({"rigid": results["rigid"].series, "morphing (AeroLang)": results["aerolang c (cffi)"].series},
-                        out, morphing.flight.target_cl)
+        result.series.write_csv(
+            out / f"{name.replace(' ', '_').replace('(', '').replace(')', '')}.csv"
+        )
+    plots = write_plots(
+        {
+            "rigid": results["rigid"].series,
+            "morphing (AeroLang)": results["aerolang c (cffi)"].series,
+        },
+        out,
+        morphing.flight.target_cl,
+    )
     print(f"wrote CSV and {len(plots)} plots to {out}")
     return 0 if agree else 1
 

@@ -23,17 +23,26 @@ EXAMPLES = """examples:
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
-        prog="aerolangc", description="AeroLang compiler: physical units as types for flight control.",
-        epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter,
+        prog="aerolangc",
+        description="AeroLang compiler: physical units as types for flight control.",
+        epilog=EXAMPLES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("file", help="the .aero source file (or `check FILE` to type-check only)")
     p.add_argument("--target", choices=("py", "c"), help="generate Python or C")
     p.add_argument("-o", "--output", metavar="DIR", help="directory for the generated files")
-    p.add_argument("--emit", choices=("ir",), help="print an intermediate form instead of generating code")
-    p.add_argument("--exact", action="store_true",
-                   help="Python: round every F32 operation to binary32 and use the portable functions, "
-                        "bit-identical to the C backend")
-    p.add_argument("--diagnostics", choices=("text", "json"), default="text", help="diagnostic format")
+    p.add_argument(
+        "--emit", choices=("ir",), help="print an intermediate form instead of generating code"
+    )
+    p.add_argument(
+        "--exact",
+        action="store_true",
+        help="Python: round every F32 operation to binary32 and use the portable functions, "
+        "bit-identical to the C backend",
+    )
+    p.add_argument(
+        "--diagnostics", choices=("text", "json"), default="text", help="diagnostic format"
+    )
     p.add_argument("--version", action="version", version=f"aerolangc {__version__}")
     return p
 
@@ -45,7 +54,9 @@ def main(argv: list[str] | None = None) -> int:
         argv = argv[1:]
     args = _parser().parse_args(argv)
     if not check_only and args.emit is None and args.target is None:
-        _parser().error("give --target py|c (with -o DIR), --emit ir, or use `aerolangc check FILE`")
+        _parser().error(
+            "give --target py|c (with -o DIR), --emit ir, or use `aerolangc check FILE`"
+        )
     if args.target is not None and args.output is None and not check_only:
         _parser().error("--target needs -o DIR")
     path = Path(args.file)
@@ -61,8 +72,11 @@ def main(argv: list[str] | None = None) -> int:
         where = traceback.extract_tb(cause.__traceback__)[-1]
         span = err.span if isinstance(err, InternalError) else None
         place = f"{args.file}:{span.line}:{span.col}" if span is not None else args.file
-        print(f"{place}: internal compiler error: {type(cause).__name__} in "
-              f"{where.filename.rsplit('/', 1)[-1]}:{where.lineno}; please report it with this file", file=sys.stderr)
+        print(
+            f"{place}: internal compiler error: {type(cause).__name__} in "
+            f"{where.filename.rsplit('/', 1)[-1]}:{where.lineno}; please report it with this file",
+            file=sys.stderr,
+        )
         return 3
 
 
@@ -103,7 +117,10 @@ def _print_diagnostics(result: Compilation, fmt: str) -> None:
     for d in diags[:MAX_SHOWN]:
         print(render_text(d, result.source), file=sys.stderr)
     if len(diags) > MAX_SHOWN:
-        print(f"... {len(diags) - MAX_SHOWN} more not shown (`--diagnostics json` lists every one)", file=sys.stderr)
+        print(
+            f"... {len(diags) - MAX_SHOWN} more not shown (`--diagnostics json` lists every one)",
+            file=sys.stderr,
+        )
     errors = sum(d.severity == "error" for d in diags)
     if errors:
         print(f"{errors} error{'s' * (errors != 1)} in {result.source.path}", file=sys.stderr)

@@ -15,18 +15,28 @@ OUT = ROOT / "out"
 def summarize(path: Path) -> bool:
     result = compile_source(path.read_bytes(), str(path.relative_to(ROOT)))
     if not result.ok:
-        print(f"  {path.name}: {sum(d.severity == 'error' for d in result.diagnostics.items)} errors")
+        print(
+            f"  {path.name}: {sum(d.severity == 'error' for d in result.diagnostics.items)} errors"
+        )
         return False
     m = result.module
     ops = sum(1 for comp in m.components for _, body in bodies(comp) for _ in instructions(body))
     conversions = sum(
-        1 for comp in m.components for _, body in bodies(comp) for i in instructions(body)
+        1
+        for comp in m.components
+        for _, body in bodies(comp)
+        for i in instructions(body)
         if isinstance(i, nodes.Convert)
     )
-    loops = ", ".join(f"{c.name}: {len(c.loops)} loop(s), base tick {float(c.base_tick_seconds) * 1000:g} ms"
-                      for c in m.components if c.base_tick_seconds is not None)
+    loops = ", ".join(
+        f"{c.name}: {len(c.loops)} loop(s), base tick {float(c.base_tick_seconds) * 1000:g} ms"
+        for c in m.components
+        if c.base_tick_seconds is not None
+    )
     kind = "@EMBEDDED" if any(c.embedded for c in m.components) else "host"
-    print(f"  {path.name}: ok ({kind}; {ops} typed IR instructions, {conversions} unit conversions; {loops})")
+    print(
+        f"  {path.name}: ok ({kind}; {ops} typed IR instructions, {conversions} unit conversions; {loops})"
+    )
     return True
 
 
@@ -51,7 +61,9 @@ def main() -> int:
                 print(f"== {target} backend not available yet ({err.name})")
                 break
             print(f"  {target}: {', '.join(str(w.relative_to(ROOT)) for w in written)}")
-    print("== morphing-wing case study (120 s): the AeroLang controller from both backends vs the rigid wing")
+    print(
+        "== morphing-wing case study (120 s): the AeroLang controller from both backends vs the rigid wing"
+    )
     from aerolang import case_study
 
     flown = case_study.main(["-o", str(OUT / "case_study")])

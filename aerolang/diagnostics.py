@@ -55,7 +55,9 @@ class Diagnostics:
 def render_text(diag: Diagnostic, source: SourceFile) -> str:
     """rustc-style: header, the source line with a caret underline, then note/help lines."""
     s = diag.span
-    out = [f"{source.path}:{s.line}:{s.col}: {diag.severity}[{diag.code}]: {_shortened(diag.message)}"]
+    out = [
+        f"{source.path}:{s.line}:{s.col}: {diag.severity}[{diag.code}]: {_shortened(diag.message)}"
+    ]
     out.extend(_excerpt(source, s))
     for n in diag.notes:
         where = f" (at {source.path}:{n.span.line}:{n.span.col})" if n.span else ""
@@ -70,7 +72,7 @@ def _shortened(message: str) -> str:
     """A message quoting a huge name or expression keeps its start and end (JSON keeps it whole)."""
     if len(message) <= MAX_MESSAGE_WIDTH:
         return message
-    return f"{message[:MAX_MESSAGE_WIDTH - 80]} ... {message[-60:]}"
+    return f"{message[: MAX_MESSAGE_WIDTH - 80]} ... {message[-60:]}"
 
 
 # A longer source line is shown as a window around the span, so a diagnostic in a machine-written

@@ -13,7 +13,6 @@ class Span:
     end_col: int
 
 
-
 @dataclass(frozen=True, slots=True)
 class SourceFile:
     path: str

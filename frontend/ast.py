@@ -165,7 +165,20 @@ class ConvertTo:
     span: Span
 
 
-Expr = Number | Bool | Period | Name | Member | Index | Call | Cast | Unary | Binary | Power | ConvertTo
+Expr = (
+    Number
+    | Bool
+    | Period
+    | Name
+    | Member
+    | Index
+    | Call
+    | Cast
+    | Unary
+    | Binary
+    | Power
+    | ConvertTo
+)
 
 # --- statements -----------------------------------------------------------------------------
 

@@ -6,8 +6,8 @@ from fractions import Fraction
 from aerolang.frontend import ast
 from aerolang.frontend.lexing import Token
 from aerolang.frontend.syntax_errors import KEYWORDS
-from aerolang.source import Span
 
+from aerolang.source import Span
 
 MAX_EXPONENT_DIGITS = 9
 UNIT_ONLY_LETTERS = frozenset("\u00b5\u03bc\u03a9")  # micro sign, Greek mu, ohm
@@ -65,12 +65,18 @@ class AstBuilder:
         annotations = tuple(c for c in children if isinstance(c, ast.Annotation))
         rest = [c for c in children if not isinstance(c, ast.Annotation)]
         name = rest[0]
-        return ast.ComponentDecl(_ident(name), name.span, annotations, tuple(rest[1:]), _upto(span, name))
+        return ast.ComponentDecl(
+            _ident(name), name.span, annotations, tuple(rest[1:]), _upto(span, name)
+        )
 
     def instance_decl(self, span, name, component, args):
         return ast.InstanceDecl(
-            _ident(name), name.span, _ident(component), component.span,
-            args or (), _upto(span, component),
+            _ident(name),
+            name.span,
+            _ident(component),
+            component.span,
+            args or (),
+            _upto(span, component),
         )
 
     def _field(self, kind, span, name, type_, init=None):
@@ -85,7 +91,9 @@ class AstBuilder:
     def output_decl(self, span, name, type_, init):
         if init is None:
             raise SyntaxProblem(
-                "E0001", f"OUTPUT '{name.value}' needs an initial value", span,
+                "E0001",
+                f"OUTPUT '{name.value}' needs an initial value",
+                span,
                 f"write `OUTPUT {name.value}: ... = 0`",
             )
         return self._field("OUTPUT", span, name, type_, init)
@@ -95,8 +103,13 @@ class AstBuilder:
 
     def proc_decl(self, span, name, unit_vars, params, result, *body):
         return ast.ProcDecl(
-            _ident(name), name.span, unit_vars or (), params or (), result,
-            tuple(body), _upto(span, result or name),
+            _ident(name),
+            name.span,
+            unit_vars or (),
+            params or (),
+            result,
+            tuple(body),
+            _upto(span, result or name),
         )
 
     def unit_vars(self, span, *names):
@@ -115,7 +128,9 @@ class AstBuilder:
     def scalar_type(self, span, kind, unit):
         if unit is not None and kind.value in ("I32", "BOOL"):
             raise SyntaxProblem(
-                "E0001", f"{kind.value} carries no unit", span,
+                "E0001",
+                f"{kind.value} carries no unit",
+                span,
                 f"{kind.value} is dimensionless; use F32@unit or F64@unit for a quantity",
             )
         return ast.ScalarType(kind.value, unit, span)
@@ -143,11 +158,19 @@ class AstBuilder:
         return ast.UnitPow(base, exponent, span)
 
     def unit_exponent(self, span, numerator, denominator=None):
-        if any(len(t.value.lstrip("-")) > MAX_EXPONENT_DIGITS for t in (numerator, denominator) if t is not None):
-            raise SyntaxProblem("E0105", f"a unit exponent has at most {MAX_EXPONENT_DIGITS} digits", span)
+        if any(
+            len(t.value.lstrip("-")) > MAX_EXPONENT_DIGITS
+            for t in (numerator, denominator)
+            if t is not None
+        ):
+            raise SyntaxProblem(
+                "E0105", f"a unit exponent has at most {MAX_EXPONENT_DIGITS} digits", span
+            )
         if denominator is not None and int(denominator.value) == 0:
             raise SyntaxProblem("E0105", "unit exponent has a zero denominator", span)
-        return Fraction(int(numerator.value), int(denominator.value) if denominator is not None else 1)
+        return Fraction(
+            int(numerator.value), int(denominator.value) if denominator is not None else 1
+        )
 
     # --- statements ---------------------------------------------------------------------------
     def let_stmt(self, span, name, type_, value):
@@ -176,13 +199,21 @@ class AstBuilder:
         return ast.While(condition, tuple(body), _upto(span, condition))
 
     def return_stmt(self, span, value):
-        span = _upto(span, value) if value is not None else Span(span.line, span.col, span.line, span.col + 6)
+        span = (
+            _upto(span, value)
+            if value is not None
+            else Span(span.line, span.col, span.line, span.col + 6)
+        )
         return ast.Return(value, span)
 
     def call_stmt(self, span, call):
         if isinstance(call, ast.Cast):  # `F64(x)` on its own line reads as a call
-            raise SyntaxProblem("E0203", f"the result of {call.kind}() is not used", call.span,
-                                "a call on its own line must be a PROC call")
+            raise SyntaxProblem(
+                "E0203",
+                f"the result of {call.kind}() is not used",
+                call.span,
+                "a call on its own line must be a PROC call",
+            )
         return ast.ExprStmt(call, call.span)
 
     # --- expressions --------------------------------------------------------------------------
@@ -241,7 +272,12 @@ class AstBuilder:
         return ast.Index(self.member(span, base, member), index, span)
 
     # An assignment's target is the expression it would read as.
-    target_name, target_index, target_member, target_member_index = name, index, member, member_index
+    target_name, target_index, target_member, target_member_index = (
+        name,
+        index,
+        member,
+        member_index,
+    )
 
     def call(self, span, func, args):
         if func.value in ("F32", "F64", "I32", "BOOL"):
@@ -259,8 +295,9 @@ class AstBuilder:
         return ast.Cast(kind.value, operand, span)
 
     def arguments(self, span, *args):
-        return tuple(a if isinstance(a, ast.Argument) else ast.Argument(None, a, a.span) for a in args)
+        return tuple(
+            a if isinstance(a, ast.Argument) else ast.Argument(None, a, a.span) for a in args
+        )
 
     def named_argument(self, span, name, value):
         return ast.Argument(_ident(name), value, span)
-

@@ -8,6 +8,7 @@ recursive passes is refused here, at the first rule that crosses the limit.
 
 from aerolang.frontend.lexing import Lexer, MisplacedToken, Token
 from aerolang.frontend.tables import Reduction, Tables
+
 from aerolang.source import Span
 
 
@@ -32,8 +33,10 @@ def parse(text: str, tables: Tables, builder, max_depth: int):
     actions = tables.actions
     # Per reduction, what the loop needs, unpacked at once: (size, origin, kind (below), kept
     # indices when they are all, builder method or None, the reduction for the general filter).
-    plans = [(r.size, r.origin, _kind(r), r.pick, getattr(builder, r.builder) if r.builder else None, r)
-             for r in tables.reductions]
+    plans = [
+        (r.size, r.origin, _kind(r), r.pick, getattr(builder, r.builder) if r.builder else None, r)
+        for r in tables.reductions
+    ]
     lexer = Lexer(text, tables)
     next_token = lexer.next_token
     states, values, spans, depths = [tables.start], [], [], []
@@ -86,7 +89,9 @@ def parse(text: str, tables: Tables, builder, max_depth: int):
                 depth += 1
                 if depth > max_depth:
                     raise TooDeep(span)
-            elif kind is _BRACKETED:  # `?rule: "(" child ")"`: the rules around it span the brackets
+            elif (
+                kind is _BRACKETED
+            ):  # `?rule: "(" child ")"`: the rules around it span the brackets
                 value = kept[0]
             else:  # a `_rule`'s list, spliced into its parent's children
                 value = kept

@@ -8,6 +8,7 @@ statement.
 """
 
 from aerolang.frontend.tables import Tables
+
 from aerolang.source import Span
 
 # Deeper nesting is refused with E0002 before anything recursive runs.
@@ -123,13 +124,19 @@ class Lexer:
         kind = found.lastgroup
         value = found.group(kind)
         words = self.tables.root_scanner.keywords.get(kind, {})
-        raise MisplacedToken(Token(words.get(value, kind), value, self.line, col, self.line, col + len(value)))
+        raise MisplacedToken(
+            Token(words.get(value, kind), value, self.line, col, self.line, col + len(value))
+        )
 
     def _end(self) -> Token:
-        if self.previous is not None and not self.last_was_newline:  # once: it sets last_was_newline
+        if (
+            self.previous is not None and not self.last_was_newline
+        ):  # once: it sets last_was_newline
             self.last_was_newline = True
             return self.previous.borrow("_NL", "\n")
-        return self.last.borrow("$END", "") if self.last is not None else Token("$END", "", 1, 1, 1, 1)
+        return (
+            self.last.borrow("$END", "") if self.last is not None else Token("$END", "", 1, 1, 1, 1)
+        )
 
     def _track_bracket(self, tok: Token) -> None:
         closers, value = self.closers, tok.value

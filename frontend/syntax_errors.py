@@ -3,12 +3,49 @@
 from aerolang.frontend.lalr import UnexpectedToken
 from aerolang.frontend.lexing import BadCharacter, Token
 from aerolang.frontend.tables import Tables
+
 from aerolang.source import Span
 
 KEYWORDS = frozenset(
-    "MODULE UNIT CONST COMPONENT INSTANCE PARAM INPUT OUTPUT STATE PROC LOOP PERIOD LET IF ELIF "
-    "ELSE FOR IN WHILE RETURN END TO AND OR NOT TRUE FALSE F32 F64 I32 BOOL POOL LIST "
-    "REQUIRE ENSURE INVARIANT ASSERT".split()
+    [
+        "MODULE",
+        "UNIT",
+        "CONST",
+        "COMPONENT",
+        "INSTANCE",
+        "PARAM",
+        "INPUT",
+        "OUTPUT",
+        "STATE",
+        "PROC",
+        "LOOP",
+        "PERIOD",
+        "LET",
+        "IF",
+        "ELIF",
+        "ELSE",
+        "FOR",
+        "IN",
+        "WHILE",
+        "RETURN",
+        "END",
+        "TO",
+        "AND",
+        "OR",
+        "NOT",
+        "TRUE",
+        "FALSE",
+        "F32",
+        "F64",
+        "I32",
+        "BOOL",
+        "POOL",
+        "LIST",
+        "REQUIRE",
+        "ENSURE",
+        "INVARIANT",
+        "ASSERT",
+    ]
 )
 
 _NAMED = {
@@ -29,7 +66,19 @@ _EXPRESSION_STARTS = {"NAME", "NUMBER", "LPAR"}
 _UNIT_STARTS = {"NAME", "NUMBER", "LPAR"}
 _STATEMENT_STARTS = {"NAME", "LET", "IF", "FOR", "WHILE", "RETURN"}
 _MEMBER_STARTS = {"PARAM", "INPUT", "OUTPUT", "STATE", "INSTANCE", "PROC", "LOOP"}
-_OPERATORS = {"MUL_OP", "ADD_OP", "CMP_OP", "LT", "GT", "AND", "OR", "TO", "CIRCUMFLEX", "STAR", "SLASH"}
+_OPERATORS = {
+    "MUL_OP",
+    "ADD_OP",
+    "CMP_OP",
+    "LT",
+    "GT",
+    "AND",
+    "OR",
+    "TO",
+    "CIRCUMFLEX",
+    "STAR",
+    "SLASH",
+}
 
 
 def describe_terminal(tables: Tables, name: str) -> str:
@@ -70,7 +119,11 @@ def _expected_phrase(tables: Tables, expected: set[str], previous: Token | None)
         expected = expected - _STATEMENT_STARTS
     if _EXPRESSION_STARTS <= expected and ("NOT" in expected or "MINUS" in expected):
         words.append("an expression")
-        expected = expected - _EXPRESSION_STARTS - {"NOT", "MINUS", "TRUE", "FALSE", "PERIOD", "SCALAR_KIND"}
+        expected = (
+            expected
+            - _EXPRESSION_STARTS
+            - {"NOT", "MINUS", "TRUE", "FALSE", "PERIOD", "SCALAR_KIND"}
+        )
     if len(expected & _OPERATORS) >= 3:  # an expression could go on
         words.append("an operator")
         expected = expected - _OPERATORS
@@ -100,8 +153,13 @@ def unexpected_token_message(tables: Tables, err: UnexpectedToken) -> tuple[str,
     if previous is not None and previous.type == "NAME" and previous.value in KEYWORDS:
         # A keyword where the grammar has no use for it is read as a name, and the parser stumbles
         # only on the token after it: the keyword is the mistake.
-        return (f"'{previous.value}' cannot stand here", previous.span,
-                _MISPLACED_KEYWORD_HELP.get(previous.value, f"'{previous.value}' is a reserved keyword"))
+        return (
+            f"'{previous.value}' cannot stand here",
+            previous.span,
+            _MISPLACED_KEYWORD_HELP.get(
+                previous.value, f"'{previous.value}' is a reserved keyword"
+            ),
+        )
     message = f"unexpected {_describe_found(tok)}; expected {_expected_phrase(tables, expected, previous)}"
     help_text = None
     if tok.type != "NAME" and tok.value in KEYWORDS and "NAME" in expected:

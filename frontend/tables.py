@@ -32,7 +32,9 @@ class Reduction:
     nones_after: int
     builder: str | None  # AstBuilder method; None for a `_rule` whose children the parent splices
     passthrough: bool  # an inlined `?rule` alternative: its one kept child stands for it
-    pick: tuple[int, ...] | None  # the kept children's indices, when no splice or placeholder is involved
+    pick: (
+        tuple[int, ...] | None
+    )  # the kept children's indices, when no splice or placeholder is involved
 
 
 @dataclass(frozen=True, slots=True)
@@ -54,7 +56,9 @@ class Tables:
         self.accept = table.end_states["start"]
         self.terminals: dict[str, TerminalDef] = {t.name: t for t in lark.terminals}
         self.ignore = frozenset(lark.lexer_conf.ignore)
-        self.multiline = frozenset(t.name for t in lark.terminals if _may_match_newline(t.pattern.to_regexp()))
+        self.multiline = frozenset(
+            t.name for t in lark.terminals if _may_match_newline(t.pattern.to_regexp())
+        )
         self.reductions: list[Reduction] = []
         index: dict[object, int] = {}
         self.actions: list[dict[str, int]] = []
@@ -71,7 +75,11 @@ class Tables:
             self.actions.append(row)
         # Ignored terminals that stay on one line (blanks) are skipped by every scanner in the same
         # match as the token after them.
-        blanks = [t.pattern.to_regexp() for t in lark.terminals if t.name in self.ignore and t.name not in self.multiline]
+        blanks = [
+            t.pattern.to_regexp()
+            for t in lark.terminals
+            if t.name in self.ignore and t.name not in self.multiline
+        ]
         self._blanks = f"(?:{'|'.join(blanks)})*+" if blanks else ""
         self._blank_run = re.compile(self._blanks).match
         self._scanners: dict[frozenset[str], Scanner] = {}
@@ -109,7 +117,7 @@ class Tables:
                 return True
             rule = self.reductions[~action]
             if rule.size:
-                del states[-rule.size:]
+                del states[-rule.size :]
             goto = self.actions[states[-1]].get(rule.origin)
             if goto is None:
                 return False
@@ -121,7 +129,9 @@ class Tables:
         found = self.state_scanners[state]
         if found is None:
             accepts = frozenset(s for s in self.actions[state] if s in self.terminals)
-            found = self.state_scanners[state] = self._scanner(accepts | self.ignore | ALWAYS_ACCEPT)
+            found = self.state_scanners[state] = self._scanner(
+                accepts | self.ignore | ALWAYS_ACCEPT
+            )
         return found
 
     def _scanner(self, accepts: frozenset[str]) -> Scanner:
@@ -137,7 +147,9 @@ class Tables:
         keywords: dict[str, dict[str, str]] = {}
         embedded = set()
         for regex in (t for t in terminals if t.pattern.type == "re"):
-            for word in (t for t in terminals if t.pattern.type == "str" and t.priority == regex.priority):
+            for word in (
+                t for t in terminals if t.pattern.type == "str" and t.priority == regex.priority
+            ):
                 found = re.match(regex.pattern.to_regexp(), word.pattern.value)
                 if found and found.group(0) == word.pattern.value:
                     keywords.setdefault(regex.name, {})[word.pattern.value] = word.name
@@ -146,7 +158,9 @@ class Tables:
         alternation = "|".join(
             f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in terminals if t.name not in embedded
         )
-        scanner = self._scanners[accepts] = Scanner(re.compile(f"{self._blanks}(?:{alternation})").match, keywords)
+        scanner = self._scanners[accepts] = Scanner(
+            re.compile(f"{self._blanks}(?:{alternation})").match, keywords
+        )
         return scanner
 
 
@@ -172,13 +186,21 @@ def _reduction(rule) -> Reduction:
     origin = rule.origin.name
     spliced = origin.startswith("_")
     passthrough = (
-        bool(options.expand1) and not rule.alias and len(kept) == 1 and not kept[0][1]
-        and kept[0][2] == 0 and nones == 0
+        bool(options.expand1)
+        and not rule.alias
+        and len(kept) == 1
+        and not kept[0][1]
+        and kept[0][2] == 0
+        and nones == 0
     )
     simple = nones == 0 and not any(splice or before for _, splice, before in kept)
     return Reduction(
-        origin, len(rule.expansion), tuple(kept), nones,
-        None if spliced or passthrough else (rule.alias or origin), passthrough,
+        origin,
+        len(rule.expansion),
+        tuple(kept),
+        nones,
+        None if spliced or passthrough else (rule.alias or origin),
+        passthrough,
         tuple(i for i, _, _ in kept) if simple else None,
     )
 
@@ -186,4 +208,6 @@ def _reduction(rule) -> Reduction:
 @cache
 def tables() -> Tables:
     grammar = resources.files("aerolang.frontend").joinpath("aerolang.lark").read_text("utf-8")
-    return Tables(Lark(grammar, parser="lalr", lexer="contextual", maybe_placeholders=True, cache=True))
+    return Tables(
+        Lark(grammar, parser="lalr", lexer="contextual", maybe_placeholders=True, cache=True)
+    )

@@ -4,9 +4,10 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from fractions import Fraction
 
-from aerolang.diagnostics import Note, help_
 from aerolang.ir.types import BOOL, ERROR, Error, Float, Int, Type
 from aerolang.ir.units import ONE, Unit, format_unit
+
+from aerolang.diagnostics import Note, help_
 from aerolang.source import Span
 
 
@@ -20,9 +21,25 @@ class Arg:
 Report = Callable[..., None]  # report(code, message, span, *notes)
 
 ARITY = {
-    "sin": 1, "cos": 1, "tan": 1, "asin": 1, "acos": 1, "atan": 1, "exp": 1, "log": 1,
-    "sqrt": 1, "abs": 1, "floor": 1, "is_nan": 1, "is_finite": 1, "len": 1,
-    "atan2": 2, "hypot": 2, "min": 2, "max": 2, "clamp": 3,
+    "sin": 1,
+    "cos": 1,
+    "tan": 1,
+    "asin": 1,
+    "acos": 1,
+    "atan": 1,
+    "exp": 1,
+    "log": 1,
+    "sqrt": 1,
+    "abs": 1,
+    "floor": 1,
+    "is_nan": 1,
+    "is_finite": 1,
+    "len": 1,
+    "atan2": 2,
+    "hypot": 2,
+    "min": 2,
+    "max": 2,
+    "clamp": 3,
 }
 # Arguments of these functions must have equal units; the first decides literal types.
 SAME_UNIT = {"atan2", "hypot", "min", "max", "clamp"}
@@ -31,7 +48,9 @@ TRANSCENDENTAL = {"sin", "cos", "tan", "asin", "acos", "atan", "exp", "log"}
 FLOAT_ONLY = TRANSCENDENTAL | {"sqrt", "floor", "atan2", "hypot"}
 
 
-def result_type(func: str, args: list[Arg], span: Span, report: Report, unit_check: Callable) -> Type:
+def result_type(
+    func: str, args: list[Arg], span: Span, report: Report, unit_check: Callable
+) -> Type:
     """The result type of a built-in call whose arity is already checked; reports what is wrong."""
     if any(isinstance(a.type, Error) for a in args):
         return ERROR
@@ -40,7 +59,11 @@ def result_type(func: str, args: list[Arg], span: Span, report: Report, unit_che
         numeric = Float if func in ("atan2", "hypot") else (Float, Int)
         for a in args:
             if not isinstance(a.type, numeric):
-                report("E0203", f"{func}() takes {'floats' if numeric is Float else 'numbers'}, not {a.type}", a.span)
+                report(
+                    "E0203",
+                    f"{func}() takes {'floats' if numeric is Float else 'numbers'}, not {a.type}",
+                    a.span,
+                )
                 return ERROR
         for a in args[1:]:
             unit_check("E0100", first, a, f"the arguments of {func}()")
@@ -59,8 +82,12 @@ def result_type(func: str, args: list[Arg], span: Span, report: Report, unit_che
             return ERROR
         return first.type
     if not isinstance(first.type, Float):
-        report("E0203", f"{func}() takes a float, not {first.type}",
-               first.span, *([help_(f"convert with F32({first.text})")] if isinstance(first.type, Int) else []))
+        report(
+            "E0203",
+            f"{func}() takes a float, not {first.type}",
+            first.span,
+            *([help_(f"convert with F32({first.text})")] if isinstance(first.type, Int) else []),
+        )
         return ERROR
     unit = first.type.unit
     if func == "floor":
@@ -69,8 +96,13 @@ def result_type(func: str, args: list[Arg], span: Span, report: Report, unit_che
         return Float(first.type.bits, unit ** Fraction(1, 2))
     if func in TRANSCENDENTAL:
         if not (unit.is_dimensionless and unit.scale.is_one):
-            report("E0104", f"{func}() needs a dimensionless argument (rad or 1), but {first.text} has unit "
-                   f"{format_unit(unit)}", first.span, *_angle_help(func, unit, first.text))
+            report(
+                "E0104",
+                f"{func}() needs a dimensionless argument (rad or 1), but {first.text} has unit "
+                f"{format_unit(unit)}",
+                first.span,
+                *_angle_help(func, unit, first.text),
+            )
         return Float(first.type.bits, ONE)
     raise AssertionError(func)
 
@@ -79,6 +111,10 @@ def _angle_help(func: str, unit: Unit, text: str) -> list[Note]:
     if unit.is_dimensionless:  # deg, rev: an angle with another scale
         return [help_(f"convert the angle first: {func}({text} TO rad)")]
     if func in ("exp", "log"):
-        return [help_(f"divide by a reference value to make the argument dimensionless, e.g. "
-                      f"{func}({text} / 1[{format_unit(unit.dimension)}])")]
+        return [
+            help_(
+                f"divide by a reference value to make the argument dimensionless, e.g. "
+                f"{func}({text} / 1[{format_unit(unit.dimension)}])"
+            )
+        ]
     return []

@@ -5,15 +5,15 @@ component)."""
 from dataclasses import dataclass, field
 from fractions import Fraction
 
-from aerolang.diagnostics import Diagnostics, note
 from aerolang.frontend import ast
 from aerolang.ir import nodes
 from aerolang.ir.numbers import literal_value
 from aerolang.ir.types import BOOL, ERROR, I32, Float, List, Pool, Type
 from aerolang.ir.unit_resolve import UnitScope
 from aerolang.ir.units import ONE
-from aerolang.source import SourceFile, Span
 
+from aerolang.diagnostics import Diagnostics, note
+from aerolang.source import SourceFile, Span
 
 MAX_POOL_SIZE = 2**31 - 1  # indices are I32
 
@@ -82,9 +82,9 @@ class ModuleContext:
         if not 0 < span.line <= len(lines):
             return ""
         if span.end_line == span.line:
-            return lines[span.line - 1][span.col - 1: span.end_col - 1]
-        parts = [lines[span.line - 1][span.col - 1:]]
-        parts += lines[span.line: span.end_line - 1]
+            return lines[span.line - 1][span.col - 1 : span.end_col - 1]
+        parts = [lines[span.line - 1][span.col - 1 :]]
+        parts += lines[span.line : span.end_line - 1]
         if span.end_line <= len(lines):
             parts.append(lines[span.end_line - 1][: span.end_col - 1])
         return " ".join(p.strip() for p in parts)
@@ -95,7 +95,13 @@ class ModuleContext:
         if name not in self.consts:
             return None
         definition, written = self.consts[name]
-        return Symbol("const", nodes.ConstRef(name, definition.type), definition.type, definition.span, written)
+        return Symbol(
+            "const",
+            nodes.ConstRef(name, definition.type),
+            definition.type,
+            definition.span,
+            written,
+        )
 
     def visible_names(self, component: ComponentInfo | None, scopes) -> list[str]:
         names = list(self.consts)
@@ -127,10 +133,18 @@ class ModuleContext:
 
     def pool_size(self, e: ast.Expr) -> int | None:
         value = self.evaluate(e, I32, quiet=True)
-        if (value is None or not isinstance(value.value, int) or isinstance(value.value, bool)
-                or not 0 < value.value <= MAX_POOL_SIZE):
-            self.diags.error("E0304", f"a POOL size must be a positive I32 constant (at most {MAX_POOL_SIZE})", e.span,
-                             note("write a literal such as 8, or a CONST of type I32"))
+        if (
+            value is None
+            or not isinstance(value.value, int)
+            or isinstance(value.value, bool)
+            or not 0 < value.value <= MAX_POOL_SIZE
+        ):
+            self.diags.error(
+                "E0304",
+                f"a POOL size must be a positive I32 constant (at most {MAX_POOL_SIZE})",
+                e.span,
+                note("write a literal such as 8, or a CONST of type I32"),
+            )
             return None
         return value.value
 
@@ -178,5 +192,6 @@ class ModuleContext:
 
 
 def _with_diags(m: ModuleContext, diags: Diagnostics) -> ModuleContext:
-    return ModuleContext(m.source, diags, m.embedded, m.units, m.consts, m.components, m.operand_types)
-
+    return ModuleContext(
+        m.source, diags, m.embedded, m.units, m.consts, m.components, m.operand_types
+    )

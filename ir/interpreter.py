@@ -17,7 +17,11 @@ from math import lcm
 from aerolang.ir import nodes
 from aerolang.ir.floats import round_binary32, to_binary32
 from aerolang.ir.semantics import (
-    float_div, i32_arith, i32_from_float, portable_function, wrap_i32,
+    float_div,
+    i32_arith,
+    i32_from_float,
+    portable_function,
+    wrap_i32,
 )
 from aerolang.ir.types import Bool, Float, Int, List, Pool, Type
 
@@ -58,7 +62,9 @@ def round_to(value, t: Type):
     """A number as a value of scalar type t (rounded to binary32 for F32)."""
     if isinstance(t, Float):
         if t.bits == 32:
-            return to_binary32(value) if isinstance(value, float) else round_binary32(Fraction(value))
+            return (
+                to_binary32(value) if isinstance(value, float) else round_binary32(Fraction(value))
+            )
         return float(value)
     if isinstance(t, Int):
         return int(value)
@@ -100,16 +106,25 @@ class Interpreter:
         fields: dict[str, object] = {}
         for f in comp.fields:
             if isinstance(f.type, Pool):
-                element = round_to(f.init.value, f.type.element) if f.init is not None else zero(f.type.element)
+                element = (
+                    round_to(f.init.value, f.type.element)
+                    if f.init is not None
+                    else zero(f.type.element)
+                )
                 fields[f.name] = [element] * f.type.size
             elif f.kind == "PARAM" and f.name in params:
                 fields[f.name] = round_to(params[f.name], f.type)
             else:
-                fields[f.name] = round_to(f.init.value, f.type) if f.init is not None else zero(f.type)
+                fields[f.name] = (
+                    round_to(f.init.value, f.type) if f.init is not None else zero(f.type)
+                )
         unknown = set(params) - {f.name for f in comp.fields if f.kind == "PARAM"}
         if unknown:
             raise TypeError(f"{component} has no PARAM {', '.join(sorted(unknown))}")
-        subs = {i.name: self.instantiate(i.component, **{n: c.value for n, c in i.args}) for i in comp.instances}
+        subs = {
+            i.name: self.instantiate(i.component, **{n: c.value for n, c in i.args})
+            for i in comp.instances
+        }
         return Instance(comp, fields, subs)
 
     def write(self, inst: Instance, name: str, value) -> None:
@@ -118,8 +133,10 @@ class Interpreter:
         inst.fields[name] = round_to(value, field.type)
 
     def module_instances(self) -> dict[str, Instance]:
-        return {i.name: self.instantiate(i.component, **{n: c.value for n, c in i.args})
-                for i in self.module.instances}
+        return {
+            i.name: self.instantiate(i.component, **{n: c.value for n, c in i.args})
+            for i in self.module.instances
+        }
 
     # --- scheduling -----------------------------------------------------------------------
     def step(self, inst: Instance) -> None:
@@ -193,7 +210,9 @@ class Interpreter:
                 frame.temps[d.id] = wrap_i32(-x) if isinstance(d.type, Int) else -x
             case nodes.Convert(dest=d, operand=a, factor=f):
                 x = val(a)
-                frame.temps[d.id] = x if f.is_one else _arith("mul", x, f.rounded(_bits(a.type)), _bits(a.type))
+                frame.temps[d.id] = (
+                    x if f.is_one else _arith("mul", x, f.rounded(_bits(a.type)), _bits(a.type))
+                )
             case nodes.Cast(dest=d, operand=a):
                 frame.temps[d.id] = cast(val(a), a.type, d.type)
             case nodes.Call(dest=d, func=func, args=args):
@@ -249,8 +268,10 @@ class Interpreter:
 
 def _checked_index(pool: list, index: int, ref: nodes.Variable, span) -> int:
     if not 0 <= index < len(pool):
-        raise InterpreterError(f"line {span.line}: index {index} is out of range for POOL '{ref.name}' "
-                               f"({len(pool)} elements)")
+        raise InterpreterError(
+            f"line {span.line}: index {index} is out of range for POOL '{ref.name}' "
+            f"({len(pool)} elements)"
+        )
     return index
 
 
@@ -268,8 +289,12 @@ def _arith(op: str, x: float, y: float, bits: int) -> float:
 
 
 _COMPARE = {
-    "lt": lambda x, y: x < y, "le": lambda x, y: x <= y, "gt": lambda x, y: x > y,
-    "ge": lambda x, y: x >= y, "eq": lambda x, y: x == y, "ne": lambda x, y: x != y,
+    "lt": lambda x, y: x < y,
+    "le": lambda x, y: x <= y,
+    "gt": lambda x, y: x > y,
+    "ge": lambda x, y: x >= y,
+    "eq": lambda x, y: x == y,
+    "ne": lambda x, y: x != y,
 }
 
 
@@ -319,7 +344,9 @@ def builtin(func: str, args: list, first: Type):
         case "abs":
             return wrap_i32(abs(x)) if isinstance(first, Int) else math.fabs(x)
         case "floor":
-            return x if x == 0 or not math.isfinite(x) else float(math.floor(x))  # keeps -0.0, inf, nan
+            return (
+                x if x == 0 or not math.isfinite(x) else float(math.floor(x))
+            )  # keeps -0.0, inf, nan
         case "sqrt":
             r = math.sqrt(x) if x >= 0 or math.isnan(x) else math.nan
             return to_binary32(r) if first.bits == 32 else r

@@ -1,13 +1,13 @@
 """AST -> typed IR for a whole module: declarations first (units, CONSTs, each component's fields
 and PROC signatures), then every PROC and LOOP body, then module INSTANCEs."""
 
-
-from aerolang.diagnostics import Diagnostics, help_, note
 from aerolang.frontend import ast
 from aerolang.ir import nodes
 from aerolang.ir.context import ComponentInfo, FieldInfo, ModuleContext, ParamSig, ProcSig
 from aerolang.ir.lowering import BodyLowerer, Symbol
 from aerolang.ir.types import ERROR, Error, Float, List, Pool, Type
+
+from aerolang.diagnostics import Diagnostics, help_, note
 from aerolang.source import SourceFile
 
 KNOWN_ANNOTATIONS = {"EMBEDDED"}
@@ -33,22 +33,39 @@ def _lower(module: ast.Module, m: ModuleContext) -> nodes.Module:
             _const(m, item)
     comps = [i for i in module.items if isinstance(i, ast.ComponentDecl)]
     for c in comps:
-        m.components[c.name] = ComponentInfo(c.name, c, embedded or _annotations(c.annotations, diags))
+        m.components[c.name] = ComponentInfo(
+            c.name, c, embedded or _annotations(c.annotations, diags)
+        )
     for c in comps:
         _collect_members(m, m.components[c.name])
     lowered = tuple(_component(m, m.components[c.name]) for c in comps)
     instances = tuple(
-        inst for item in module.items if isinstance(item, ast.InstanceDecl)
-        for inst in [_instance(m, item)] if inst is not None
+        inst
+        for item in module.items
+        if isinstance(item, ast.InstanceDecl)
+        for inst in [_instance(m, item)]
+        if inst is not None
     )
-    return nodes.Module(module.name, source.path, embedded, tuple(d for d, _ in m.consts.values()),
-                        lowered, instances, module.span)
+    return nodes.Module(
+        module.name,
+        source.path,
+        embedded,
+        tuple(d for d, _ in m.consts.values()),
+        lowered,
+        instances,
+        module.span,
+    )
 
 
 def _annotations(annotations: tuple[ast.Annotation, ...], diags: Diagnostics) -> bool:
     for a in annotations:
         if a.name not in KNOWN_ANNOTATIONS:
-            diags.error("E0001", f"unknown annotation '@{a.name}'", a.span, help_("the annotation AeroLang knows is @EMBEDDED"))
+            diags.error(
+                "E0001",
+                f"unknown annotation '@{a.name}'",
+                a.span,
+                help_("the annotation AeroLang knows is @EMBEDDED"),
+            )
     return any(a.name == "EMBEDDED" for a in annotations)
 
 
@@ -58,7 +75,12 @@ def _check_module_names(module: ast.Module, diags: Diagnostics) -> None:
         if isinstance(item, ast.UnitDecl):
             continue
         if item.name in seen:
-            diags.error("E0201", f"'{item.name}' is already defined", item.name_span, note("first defined here", seen[item.name]))
+            diags.error(
+                "E0201",
+                f"'{item.name}' is already defined",
+                item.name_span,
+                note("first defined here", seen[item.name]),
+            )
         else:
             seen[item.name] = item.name_span
 
@@ -74,7 +96,9 @@ def _const(m: ModuleContext, decl: ast.ConstDecl) -> None:
         m.consts[decl.name] = (nodes.ConstDef(decl.name, t, value, decl.name_span), written)
 
 
-def _initial_value(m: ModuleContext, e: ast.Expr, t: Type, what: str, written: str, type_span) -> nodes.Const | None:
+def _initial_value(
+    m: ModuleContext, e: ast.Expr, t: Type, what: str, written: str, type_span
+) -> nodes.Const | None:
     """A constant initial value of type t: evaluated, checked, rounded to nothing yet."""
     if isinstance(t, Error):
         return None
@@ -82,7 +106,15 @@ def _initial_value(m: ModuleContext, e: ast.Expr, t: Type, what: str, written: s
     if value is None:
         return None
     BodyLowerer(m, None, "const").check_assignable(
-        value, e, t, e.span, "E0101", what, lambda: [note(f"{what} is declared {written}", type_span)], written)
+        value,
+        e,
+        t,
+        e.span,
+        "E0101",
+        what,
+        lambda: [note(f"{what} is declared {written}", type_span)],
+        written,
+    )
     if isinstance(value.type, Float) and isinstance(t, Float) and value.type != t:
         return None
     if type(value.type) is not type(t):
@@ -94,8 +126,12 @@ def _collect_members(m: ModuleContext, info: ComponentInfo) -> None:
     seen: dict[str, ast.Span] = {}
     for member in info.decl.members:
         if member.name in seen:
-            m.diags.error("E0201", f"'{member.name}' is already defined in {info.name}", member.name_span,
-                          note("first defined here", seen[member.name]))
+            m.diags.error(
+                "E0201",
+                f"'{member.name}' is already defined in {info.name}",
+                member.name_span,
+                note("first defined here", seen[member.name]),
+            )
             continue
         seen[member.name] = member.name_span
         match member:
@@ -107,7 +143,9 @@ def _collect_members(m: ModuleContext, info: ComponentInfo) -> None:
                 info.fields[member.name] = FieldInfo(member.kind, t, symbol, member)
             case ast.InstanceDecl():
                 if member.component not in m.components:
-                    m.diags.error("E0200", f"undefined component '{member.component}'", member.component_span)
+                    m.diags.error(
+                        "E0200", f"undefined component '{member.component}'", member.component_span
+                    )
                 else:
                     info.instances[member.name] = (member.component, member)
             case ast.ProcDecl():
@@ -137,16 +175,29 @@ def _signature(m: ModuleContext, info: ComponentInfo, p: ast.ProcDecl) -> ProcSi
 
 def _component(m: ModuleContext, info: ComponentInfo) -> nodes.Component:
     fields = tuple(f for f in (_field(m, fi) for fi in info.fields.values()) if f is not None)
-    instances = tuple(i for i in (_instance(m, decl) for _, decl in info.instances.values()) if i is not None)
+    instances = tuple(
+        i for i in (_instance(m, decl) for _, decl in info.instances.values()) if i is not None
+    )
     procs = []
     for member in info.decl.members:
         if isinstance(member, ast.ProcDecl) and info.procs.get(member.name) is not None:
             procs.append(_proc(m, info, member))
-    loops = [_loop(m, info, member) for member in info.decl.members if isinstance(member, ast.LoopDecl)]
+    loops = [
+        _loop(m, info, member) for member in info.decl.members if isinstance(member, ast.LoopDecl)
+    ]
     from aerolang.ir.passes.rates import schedule
 
     ordered, base_tick = schedule(loops, m.diags)
-    return nodes.Component(info.name, info.embedded, fields, instances, tuple(procs), ordered, base_tick, info.decl.name_span)
+    return nodes.Component(
+        info.name,
+        info.embedded,
+        fields,
+        instances,
+        tuple(procs),
+        ordered,
+        base_tick,
+        info.decl.name_span,
+    )
 
 
 def _field(m: ModuleContext, fi: FieldInfo) -> nodes.Field | None:
@@ -160,7 +211,9 @@ def _field(m: ModuleContext, fi: FieldInfo) -> nodes.Field | None:
         return nodes.Field(decl.kind, decl.name, t, written, None, decl.span)
     what = f"{decl.kind} '{decl.name}'"
     if isinstance(t, Pool):
-        init = _initial_value(m, decl.init, t.element, f"the elements of {what}", written, decl.type.span)
+        init = _initial_value(
+            m, decl.init, t.element, f"the elements of {what}", written, decl.type.span
+        )
         return nodes.Field(decl.kind, decl.name, t, written, init, decl.span)
     if isinstance(t, List):
         m.diags.error("E0203", "a LIST starts empty; it takes no initial value", decl.init.span)
@@ -176,13 +229,19 @@ def _proc(m: ModuleContext, info: ComponentInfo, p: ast.ProcDecl) -> nodes.Proc:
     for param_sig, param in zip(sig.params, p.params):
         local = nodes.Local(param.name, param_sig.type)
         params.append(local)
-        lowerer.declare(param.name, Symbol("param", local, param_sig.type, param.span, param_sig.written))
+        lowerer.declare(
+            param.name, Symbol("param", local, param_sig.type, param.span, param_sig.written)
+        )
     body = lowerer.block(p.body)
     from aerolang.ir.passes.returns import always_returns
 
     if sig.result is not None and not isinstance(sig.result, Error) and not always_returns(body):
-        m.diags.error("E0205", f"PROC '{p.name}' may end without RETURN, but it declares a result {sig.result_written}",
-                      p.name_span, help_("end every path through the PROC with RETURN <value>"))
+        m.diags.error(
+            "E0205",
+            f"PROC '{p.name}' may end without RETURN, but it declares a result {sig.result_written}",
+            p.name_span,
+            help_("end every path through the PROC with RETURN <value>"),
+        )
     return nodes.Proc(p.name, tuple(params), sig.result, sig.unit_vars, body, p.name_span)
 
 
@@ -208,13 +267,21 @@ def _instance(m: ModuleContext, decl: ast.InstanceDecl) -> nodes.Instance | None
     ok = True
     for arg in decl.args:
         if arg.name is None:
-            m.diags.error("E0204", "instance arguments are named PARAMs", arg.span,
-                          help_(f"write {decl.component}({next(iter(params), 'PARAM')} = ...)"))
+            m.diags.error(
+                "E0204",
+                "instance arguments are named PARAMs",
+                arg.span,
+                help_(f"write {decl.component}({next(iter(params), 'PARAM')} = ...)"),
+            )
             ok = False
             continue
         if arg.name not in params:
-            m.diags.error("E0204", f"{decl.component} has no PARAM named '{arg.name}'", arg.span,
-                          note(f"its PARAMs are: {', '.join(params) or 'none'}", comp.decl.name_span))
+            m.diags.error(
+                "E0204",
+                f"{decl.component} has no PARAM named '{arg.name}'",
+                arg.span,
+                note(f"its PARAMs are: {', '.join(params) or 'none'}", comp.decl.name_span),
+            )
             ok = False
             continue
         if arg.name in given:
@@ -222,17 +289,24 @@ def _instance(m: ModuleContext, decl: ast.InstanceDecl) -> nodes.Instance | None
             ok = False
             continue
         fi = params[arg.name]
-        value = _initial_value(m, arg.value, fi.type, f"PARAM '{arg.name}'", fi.symbol.written, fi.decl.type.span)
+        value = _initial_value(
+            m, arg.value, fi.type, f"PARAM '{arg.name}'", fi.symbol.written, fi.decl.type.span
+        )
         if value is None:
             ok = False
         else:
             given[arg.name] = value
     missing = [n for n, fi in params.items() if fi.decl.init is None and n not in given]
     if missing:
-        m.diags.error("E0204", f"PARAM{'s' * (len(missing) > 1)} {', '.join(missing)} of {decl.component} "
-                      "ha{} no default and must be given".format("ve" if len(missing) > 1 else "s"), decl.span)
+        m.diags.error(
+            "E0204",
+            f"PARAM{'s' * (len(missing) > 1)} {', '.join(missing)} of {decl.component} "
+            "ha{} no default and must be given".format("ve" if len(missing) > 1 else "s"),
+            decl.span,
+        )
         ok = False
     if not ok:
         return None
-    return nodes.Instance(decl.name, decl.component, tuple((n, given[n]) for n in params if n in given), decl.span)
-
+    return nodes.Instance(
+        decl.name, decl.component, tuple((n, given[n]) for n in params if n in given), decl.span
+    )

@@ -53,7 +53,7 @@ class Magnitude:
         return Magnitude._make(exps)
 
     def __truediv__(self, other: "Magnitude") -> "Magnitude":
-        return self * other ** -1
+        return self * other**-1
 
     def __pow__(self, power: Fraction | int) -> "Magnitude":
         if not self.factors:

@@ -11,6 +11,7 @@ from fractions import Fraction
 
 from aerolang.ir.magnitude import Magnitude
 from aerolang.ir.types import Scalar, Type
+
 from aerolang.source import Span
 
 # --- operands -----------------------------------------------------------------------------------
@@ -207,8 +208,21 @@ class Return:
 
 
 Instr = (
-    BinOp | UnOp | Convert | Cast | Call | ProcCall | Copy | Load | Store | Declare | Logical | If
-    | For | While | Return
+    BinOp
+    | UnOp
+    | Convert
+    | Cast
+    | Call
+    | ProcCall
+    | Copy
+    | Load
+    | Store
+    | Declare
+    | Logical
+    | If
+    | For
+    | While
+    | Return
 )
 
 # --- declarations -------------------------------------------------------------------------

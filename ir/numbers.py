@@ -20,7 +20,9 @@ def literal_value(text: str) -> Fraction | float:
     m = _NUMBER.fullmatch(text)
     digits = (m.group("int") + (m.group("frac") or "")).lstrip("0")
     exponent_text = m.group("exp") or "0"
-    exponent_too_large = len(exponent_text.lstrip("+-0")) > 6 or abs(int(exponent_text)) > MAX_EXACT_EXPONENT
+    exponent_too_large = (
+        len(exponent_text.lstrip("+-0")) > 6 or abs(int(exponent_text)) > MAX_EXACT_EXPONENT
+    )
     if len(digits) > MAX_EXACT_DIGITS or exponent_too_large:
         return float(text)  # correctly rounded by CPython, and fast whatever the length
     return Fraction(text)

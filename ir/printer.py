@@ -56,8 +56,11 @@ def instr_lines(i: nodes.Instr, indent: str) -> list[str]:
         case nodes.Return(value=v):
             return [f"{indent}return" + (f" {operand(v)}" if v is not None else "")]
         case nodes.Logical(dest=d, op=op, left=a, right_block=rb, right=b):
-            return ([f"{indent}{_dest(d)}{op} {operand(a)}, {{"] + block_lines(rb, indent + "  ")
-                    + [f"{indent}}} {operand(b)}"])
+            return (
+                [f"{indent}{_dest(d)}{op} {operand(a)}, {{"]
+                + block_lines(rb, indent + "  ")
+                + [f"{indent}}} {operand(b)}"]
+            )
         case nodes.If(branches=branches, orelse=orelse):
             out = block_lines(branches[0].condition_block, indent)
             out.append(f"{indent}if {operand(branches[0].condition)} {{")
@@ -75,11 +78,20 @@ def instr_lines(i: nodes.Instr, indent: str) -> list[str]:
                 out += block_lines(orelse, indent + "  ")
             return out + [f"{indent}}}"]
         case nodes.For(var=v, start=a, stop=b, bounds_block=bb, body=body):
-            return (block_lines(bb, indent) + [f"{indent}for {v.name} in {operand(a)}..{operand(b)} {{"]
-                    + block_lines(body, indent + "  ") + [f"{indent}}}"])
+            return (
+                block_lines(bb, indent)
+                + [f"{indent}for {v.name} in {operand(a)}..{operand(b)} {{"]
+                + block_lines(body, indent + "  ")
+                + [f"{indent}}}"]
+            )
         case nodes.While(condition_block=cb, condition=c, body=body):
-            return ([f"{indent}while {{"] + block_lines(cb, indent + "  ") + [f"{indent}}} {operand(c)} {{"]
-                    + block_lines(body, indent + "  ") + [f"{indent}}}"])
+            return (
+                [f"{indent}while {{"]
+                + block_lines(cb, indent + "  ")
+                + [f"{indent}}} {operand(c)} {{"]
+                + block_lines(body, indent + "  ")
+                + [f"{indent}}}"]
+            )
     raise AssertionError(i)
 
 
@@ -90,11 +102,18 @@ def block_lines(block: nodes.Block, indent: str) -> list[str]:
 def print_module(m: nodes.Module) -> str:
     out = [f"module {m.name}{' @embedded' if m.embedded else ''}"]
     for c in m.consts:
-        out.append(f"const @{c.name}: {c.type} = {operand(c.value).split(':')[0]}"
-                   + (f"  # binary32 {round_binary32(c.value.value).hex()}" if str(c.type).startswith("F32")
-                      and not isinstance(c.value.value, float) else ""))
+        out.append(
+            f"const @{c.name}: {c.type} = {operand(c.value).split(':')[0]}"
+            + (
+                f"  # binary32 {round_binary32(c.value.value).hex()}"
+                if str(c.type).startswith("F32") and not isinstance(c.value.value, float)
+                else ""
+            )
+        )
     for comp in m.components:
-        tick = f" base_tick {comp.base_tick_seconds} s" if comp.base_tick_seconds is not None else ""
+        tick = (
+            f" base_tick {comp.base_tick_seconds} s" if comp.base_tick_seconds is not None else ""
+        )
         out.append(f"component {comp.name}{' @embedded' if comp.embedded else ''}{tick} {{")
         for f in comp.fields:
             init = f" = {operand(f.init).split(':')[0]}" if f.init is not None else ""

@@ -20,8 +20,11 @@ def solve_unit_variables(pairs: list[tuple[Type, Type | None]]) -> dict[str, Uni
 @lru_cache(maxsize=4096)  # a program calls its generic PROCs with the same few argument types
 def _solve(pairs: tuple[tuple[Type, Type | None], ...]) -> tuple[tuple[str, Unit], ...]:
     binding: dict[str, Unit] = {}
-    pending = [(p.unit, a.unit) for p, a in pairs if isinstance(p, Float) and isinstance(a, Float)
-               and p.unit.has_variables]
+    pending = [
+        (p.unit, a.unit)
+        for p, a in pairs
+        if isinstance(p, Float) and isinstance(a, Float) and p.unit.has_variables
+    ]
     progress = True
     while pending and progress:
         progress = False

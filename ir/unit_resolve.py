@@ -3,12 +3,12 @@
 from dataclasses import dataclass, field
 from fractions import Fraction
 
-from aerolang.ir.numbers import MAX_EXACT_DIGITS, literal_value
-
-from aerolang.diagnostics import Diagnostics, help_, note
 from aerolang.frontend import ast
+from aerolang.ir.numbers import MAX_EXACT_DIGITS, literal_value
 from aerolang.ir.unit_table import LookupError_, builtin_unit
 from aerolang.ir.units import ONE, Unit
+
+from aerolang.diagnostics import Diagnostics, help_, note
 from aerolang.source import Span
 
 
@@ -18,19 +18,32 @@ class UnitScope:
 
     def declare(self, decl: ast.UnitDecl, diags: Diagnostics) -> None:
         if decl.name in self.aliases:
-            diags.error("E0201", f"unit '{decl.name}' is already defined", decl.name_span,
-                        note("first defined here", self.aliases[decl.name][1]))
+            diags.error(
+                "E0201",
+                f"unit '{decl.name}' is already defined",
+                decl.name_span,
+                note("first defined here", self.aliases[decl.name][1]),
+            )
             return
         if isinstance(builtin_unit(decl.name), Unit):
-            diags.error("E0201", f"'{decl.name}' is a built-in unit and cannot be redefined", decl.name_span,
-                        help_("choose another name for your unit"))
+            diags.error(
+                "E0201",
+                f"'{decl.name}' is a built-in unit and cannot be redefined",
+                decl.name_span,
+                help_("choose another name for your unit"),
+            )
             return
         unit = self.resolve(decl.definition, diags, allow_scale=True)
         if unit is not None:
             self.aliases[decl.name] = (unit, decl.name_span)
 
-    def resolve(self, expr: ast.UnitExpr, diags: Diagnostics, unit_vars: frozenset[str] = frozenset(),
-                allow_scale: bool = False) -> Unit | None:
+    def resolve(
+        self,
+        expr: ast.UnitExpr,
+        diags: Diagnostics,
+        unit_vars: frozenset[str] = frozenset(),
+        allow_scale: bool = False,
+    ) -> Unit | None:
         """The unit, or None after reporting why not. Numbers other than 1 are scale factors, allowed
         only in a UNIT declaration (`UNIT mil = 0.0000254 * m`, and as an extension `1852/3600 * m/s`)."""
         return self._resolve(expr, diags, unit_vars, allow_scale)
@@ -44,7 +57,9 @@ class UnitScope:
                     return self.aliases[name][0]
                 found = builtin_unit(name)
                 if isinstance(found, LookupError_):
-                    diags.error("E0107", found.message, span, *([help_(found.help)] if found.help else []))
+                    diags.error(
+                        "E0107", found.message, span, *([help_(found.help)] if found.help else [])
+                    )
                     return None
                 return found
             case ast.UnitNumber(text=text, span=span):
@@ -54,12 +69,22 @@ class UnitScope:
                 if allow_scale and isinstance(value, Fraction) and value > 0:
                     return Unit.scaled(value)
                 if allow_scale:
-                    diags.error("E0107", f"the scale factor {text} is not a positive number of at most "
-                                f"{MAX_EXACT_DIGITS} digits", span)
+                    diags.error(
+                        "E0107",
+                        f"the scale factor {text} is not a positive number of at most "
+                        f"{MAX_EXACT_DIGITS} digits",
+                        span,
+                    )
                     return None
-                diags.error("E0107", f"a unit cannot contain the number {text}", span,
-                            help_("only 1 may stand for 'dimensionless'; a scale factor belongs in "
-                                  "`UNIT name = factor * unit`"))
+                diags.error(
+                    "E0107",
+                    f"a unit cannot contain the number {text}",
+                    span,
+                    help_(
+                        "only 1 may stand for 'dimensionless'; a scale factor belongs in "
+                        "`UNIT name = factor * unit`"
+                    ),
+                )
                 return None
             case ast.UnitMul(left=left, right=right) | ast.UnitDiv(left=left, right=right):
                 a = self._resolve(left, diags, unit_vars, allow_scale)
@@ -71,4 +96,3 @@ class UnitScope:
                 a = self._resolve(base, diags, unit_vars, allow_scale)
                 return None if a is None else a**exponent
         raise AssertionError(expr)
-

@@ -20,12 +20,34 @@ _LBF = _LB * Unit.scaled(Fraction("9.80665"), _b("m") / _b("s") ** 2)
 _IN = Unit.scaled(Fraction("0.0254"), _b("m"))
 
 COHERENT: dict[str, Unit] = {
-    "m": _b("m"), "kg": _b("kg"), "s": _b("s"), "A": _b("A"), "K": _b("K"), "mol": _b("mol"),
+    "m": _b("m"),
+    "kg": _b("kg"),
+    "s": _b("s"),
+    "A": _b("A"),
+    "K": _b("K"),
+    "mol": _b("mol"),
     "cd": _b("cd"),
-    "N": _N, "Pa": _N / _b("m") ** 2, "J": _J, "W": _W, "C": _C, "V": _V, "F": _C / _V,
-    "ohm": _V / _b("A"), "S": _b("A") / _V, "Wb": _Wb, "T": _Wb / _b("m") ** 2, "H": _Wb / _b("A"),
-    "Hz": ONE / _b("s"), "rad": ONE, "sr": ONE, "lm": _b("cd"), "lx": _b("cd") / _b("m") ** 2,
-    "Bq": ONE / _b("s"), "Gy": _J / _b("kg"), "Sv": _J / _b("kg"), "kat": _b("mol") / _b("s"),
+    "N": _N,
+    "Pa": _N / _b("m") ** 2,
+    "J": _J,
+    "W": _W,
+    "C": _C,
+    "V": _V,
+    "F": _C / _V,
+    "ohm": _V / _b("A"),
+    "S": _b("A") / _V,
+    "Wb": _Wb,
+    "T": _Wb / _b("m") ** 2,
+    "H": _Wb / _b("A"),
+    "Hz": ONE / _b("s"),
+    "rad": ONE,
+    "sr": ONE,
+    "lm": _b("cd"),
+    "lx": _b("cd") / _b("m") ** 2,
+    "Bq": ONE / _b("s"),
+    "Gy": _J / _b("kg"),
+    "Sv": _J / _b("kg"),
+    "kat": _b("mol") / _b("s"),
 }
 
 SCALED: dict[str, Unit] = {
@@ -50,9 +72,32 @@ SCALED: dict[str, Unit] = {
 ALIASES = {"Ω": "ohm"}  # µ (and the Greek μ people type for it) are prefix spellings of u
 
 PREFIXES: dict[str, int] = {
-    "q": -30, "r": -27, "y": -24, "z": -21, "a": -18, "f": -15, "p": -12, "n": -9, "u": -6,
-    "µ": -6, "μ": -6, "m": -3, "c": -2, "d": -1, "da": 1, "h": 2, "k": 3, "M": 6, "G": 9, "T": 12, "P": 15,
-    "E": 18, "Z": 21, "Y": 24, "R": 27, "Q": 30,
+    "q": -30,
+    "r": -27,
+    "y": -24,
+    "z": -21,
+    "a": -18,
+    "f": -15,
+    "p": -12,
+    "n": -9,
+    "u": -6,
+    "µ": -6,
+    "μ": -6,
+    "m": -3,
+    "c": -2,
+    "d": -1,
+    "da": 1,
+    "h": 2,
+    "k": 3,
+    "M": 6,
+    "G": 9,
+    "T": 12,
+    "P": 15,
+    "E": 18,
+    "Z": 21,
+    "Y": 24,
+    "R": 27,
+    "Q": 30,
 }
 PREFIXABLE = (set(COHERENT) - {"kg"}) | {"g", "L", "bar"}
 
@@ -82,7 +127,7 @@ def builtin_unit(name: str) -> Unit | LookupError_:
     for prefix in sorted(PREFIXES, key=len, reverse=True):
         if not name.startswith(prefix) or len(name) == len(prefix):
             continue
-        rest = ALIASES.get(name[len(prefix):], name[len(prefix):])
+        rest = ALIASES.get(name[len(prefix) :], name[len(prefix) :])
         if rest in PREFIXABLE:
             base = COHERENT.get(rest) or SCALED[rest]
             return Unit.scaled(Fraction(10) ** PREFIXES[prefix], base)

@@ -23,7 +23,7 @@ def _exponent(x: Exponent) -> Exponent:
 @dataclass(frozen=True, slots=True)
 class Unit:
     dims: tuple[Exponent, ...] = _ZERO
-    scale: Magnitude = Magnitude()
+    scale: Magnitude = Magnitude()  # noqa: RUF009 (Magnitude is frozen: one shared one is safe)
     variables: tuple[tuple[str, Exponent], ...] = ()
 
     @staticmethod
@@ -53,7 +53,7 @@ class Unit:
         )
 
     def __truediv__(self, other: "Unit") -> "Unit":
-        return self * other ** -1
+        return self * other**-1
 
     def __pow__(self, power: Fraction | int) -> "Unit":
         if power == 1:

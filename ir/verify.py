@@ -19,7 +19,9 @@ def verify_module(module: nodes.Module) -> None:
         subs = {i.name: comps[i.component] for i in comp.instances}
         procs = {p.name for p in comp.procs}
         for p in comp.procs:
-            _Verifier(comp, fields, subs, procs, p.result).block(p.body, {q.name for q in p.params}, set())
+            _Verifier(comp, fields, subs, procs, p.result).block(
+                p.body, {q.name for q in p.params}, set()
+            )
         for loop in comp.loops:
             if loop.every < 1:
                 raise VerifyError(f"{comp.name}.{loop.name}: every must be >= 1")
@@ -31,11 +33,19 @@ def verify_module(module: nodes.Module) -> None:
 
 class _Verifier:
     def __init__(self, comp, fields, subs, procs, result):
-        self.comp, self.fields, self.subs, self.procs, self.result = comp, fields, subs, procs, result
+        self.comp, self.fields, self.subs, self.procs, self.result = (
+            comp,
+            fields,
+            subs,
+            procs,
+            result,
+        )
         self.defined_temps: set[int] = set()
 
     def fail(self, instr, why: str):
-        raise VerifyError(f"{self.comp.name}: {why} in {type(instr).__name__} at line {instr.span.line}")
+        raise VerifyError(
+            f"{self.comp.name}: {why} in {type(instr).__name__} at line {instr.span.line}"
+        )
 
     def block(self, block: nodes.Block, locals_: set[str], temps: set[int]) -> None:
         locals_, temps = set(locals_), set(temps)
@@ -114,7 +124,9 @@ class _Verifier:
                 self.operand(instr, b, locals_, inner)
                 self.define(instr, d, temps)
             case nodes.If(branches=branches, orelse=orelse):
-                scope = set(temps)  # condition temps of branch k are visible to later branches' blocks
+                scope = set(
+                    temps
+                )  # condition temps of branch k are visible to later branches' blocks
                 for br in branches:
                     self.block_into(br.condition_block, locals_, scope)
                     self.operand(instr, br.condition, locals_, scope)
@@ -145,14 +157,19 @@ class _Verifier:
 
 def _check_binop(v: _Verifier, instr, op: str, a: Type, b: Type, d: Type) -> None:
     if op in ("lt", "le", "gt", "ge", "eq", "ne"):
-        if not isinstance(d, Bool) or (a != b and not (isinstance(a, Float) and isinstance(b, Float) and a.unit == b.unit)):
+        if not isinstance(d, Bool) or (
+            a != b and not (isinstance(a, Float) and isinstance(b, Float) and a.unit == b.unit)
+        ):
             v.fail(instr, f"comparison of {a} and {b}")
         return
     if isinstance(a, Int) and isinstance(b, Int) and isinstance(d, Int):
         return
-    if not (isinstance(a, Float) and isinstance(b, Float) and isinstance(d, Float)) or not a.bits == b.bits == d.bits:
+    if (
+        not (isinstance(a, Float) and isinstance(b, Float) and isinstance(d, Float))
+        or not a.bits == b.bits == d.bits
+    ):
         v.fail(instr, f"'{op}' of {a} and {b} giving {d}")
     if op in ("add", "sub") and not a.unit == b.unit == d.unit:
         v.fail(instr, f"'{op}' of different units")
-    if op == "mul" and d.unit != a.unit * b.unit or op == "div" and d.unit != a.unit / b.unit:
+    if (op == "mul" and d.unit != a.unit * b.unit) or (op == "div" and d.unit != a.unit / b.unit):
         v.fail(instr, f"'{op}' result unit is wrong")

@@ -81,14 +81,25 @@ def table1(results: dict[str, SimulationResult]) -> str:
     """Table 1 rows for each run, then the paper's figures."""
     names = list(results)
     with_change = len(results) == 2  # baseline first: the paper's "change" column
-    rows = [("metric", *names, *(("change",) if with_change else ()), "paper rigid", "paper morphing", "paper change")]
+    rows = [
+        (
+            "metric",
+            *names,
+            *(("change",) if with_change else ()),
+            "paper rigid",
+            "paper morphing",
+            "paper change",
+        )
+    ]
     for metric, paper in PAPER_TABLE1.items():
         cells = []
         for result in results.values():
             m = result.metrics
             value = {
-                "mean L/D": m.mean_lift_to_drag, "CL RMSE about CL*": m.cl_rmse,
-                "mean span [m]": m.mean_span, "mean camber": m.mean_camber,
+                "mean L/D": m.mean_lift_to_drag,
+                "CL RMSE about CL*": m.cl_rmse,
+                "mean span [m]": m.mean_span,
+                "mean camber": m.mean_camber,
                 "settling time [s]": m.settling_times if result.scenario.control.enabled else None,
             }[metric]
             cells.append(value)
@@ -104,26 +115,38 @@ def table1(results: dict[str, SimulationResult]) -> str:
     lines.append(f"settling band: |CL - CL*| <= {first.settling_band:.3f}; times per airspeed step")
     for name, result in results.items():
         m = result.metrics
-        lines.append(f"{name}: {result.scenario.n_steps} steps in {result.wall_time:.2f} s wall, "
-                     f"aeroelastic iterations <= {m.max_iterations}, unconverged steps {m.unconverged_steps}, "
-                     f"invalid commands {m.invalid_commands}")
+        lines.append(
+            f"{name}: {result.scenario.n_steps} steps in {result.wall_time:.2f} s wall, "
+            f"aeroelastic iterations <= {m.max_iterations}, unconverged steps {m.unconverged_steps}, "
+            f"invalid commands {m.invalid_commands}"
+        )
         if result.controller_calls:
             per_call = result.controller_time / result.controller_calls
-            lines.append(f"{name}: controller step() {result.controller_calls} calls, {per_call * 1e6:.1f} us each, "
-                         f"{100.0 * result.controller_time / result.wall_time:.2f} % of the run's wall time")
+            lines.append(
+                f"{name}: controller step() {result.controller_calls} calls, {per_call * 1e6:.1f} us each, "
+                f"{100.0 * result.controller_time / result.wall_time:.2f} % of the run's wall time"
+            )
     return "\n".join(lines)
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="aerolang-sim", description=__doc__.split("\n\n")[0])
-    parser.add_argument("scenarios", nargs="*", type=Path, help="scenario TOML files (default: built-in defaults)")
-    parser.add_argument("-o", "--output", type=Path, default=Path("out/sim"), help="output directory")
-    parser.add_argument("--controller", help="MODULE:NAME of a controller to fly instead of the reference one")
+    parser.add_argument(
+        "scenarios", nargs="*", type=Path, help="scenario TOML files (default: built-in defaults)"
+    )
+    parser.add_argument(
+        "-o", "--output", type=Path, default=Path("out/sim"), help="output directory"
+    )
+    parser.add_argument(
+        "--controller", help="MODULE:NAME of a controller to fly instead of the reference one"
+    )
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
     try:
-        scenarios = {path.stem: Scenario.from_toml(path) for path in args.scenarios} or {"default": Scenario()}
+        scenarios = {path.stem: Scenario.from_toml(path) for path in args.scenarios} or {
+            "default": Scenario()
+        }
         results = {}
         for name, scenario in scenarios.items():
             controller = None

@@ -49,6 +49,11 @@ class ActuatorPair:
         span_command, camber_command = float(commands[0]), float(commands[1])
 
         def f(_t: float, x: np.ndarray) -> np.ndarray:
-            return np.array([self.span.rate(float(x[0]), span_command), self.camber.rate(float(x[1]), camber_command)])
+            return np.array(
+                [
+                    self.span.rate(float(x[0]), span_command),
+                    self.camber.rate(float(x[1]), camber_command),
+                ]
+            )
 
         return f

@@ -9,9 +9,8 @@ LAPACK through scipy is the fallback.
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import lapack
-
 from aerolang.sim import aero_ckernel
+from scipy.linalg import lapack
 
 
 @dataclass(frozen=True, slots=True, eq=False)

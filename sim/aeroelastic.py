@@ -26,7 +26,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-
 from aerolang.sim.beam import BeamResponse, CantileverBeam
 from aerolang.sim.flight import planform
 from aerolang.sim.loads import AeroLoads, ElasticShape
@@ -70,13 +69,16 @@ class AeroelasticWing:
         self.structure = structure
         self.settings = settings
         # Assembled once at unit length; rescaled to each span (exact, see CantileverBeam.with_length).
-        self._unit_beam = CantileverBeam.create(1.0, structure.n_elements, structure.bending_stiffness,
-                                                structure.torsional_stiffness)
+        self._unit_beam = CantileverBeam.create(
+            1.0, structure.n_elements, structure.bending_stiffness, structure.torsional_stiffness
+        )
         self._beam = self._unit_beam
         # Current deflection and twist at the nodes (a shape in span fraction).
         self._w = np.zeros(structure.n_elements + 1)
         self._phi = np.zeros(structure.n_elements + 1)
-        self._previous: tuple[np.ndarray, np.ndarray] | None = None  # the step before's, for extrapolate()
+        self._previous: tuple[np.ndarray, np.ndarray] | None = (
+            None  # the step before's, for extrapolate()
+        )
 
     def beam(self, semi_span: float) -> CantileverBeam:
         if semi_span != self._beam.y[-1]:
@@ -105,18 +107,22 @@ class AeroelasticWing:
         response = self.beam(semi_span).solve(*nodal_loads(loads, self._beam.y))
         dw = response.deflection - self._w
         dphi = response.twist - self._phi
-        converged = bool(np.max(np.abs(dw)) <= cfg.deflection_tolerance
-                         and np.max(np.abs(dphi)) <= cfg.twist_tolerance)
+        converged = bool(
+            np.max(np.abs(dw)) <= cfg.deflection_tolerance
+            and np.max(np.abs(dphi)) <= cfg.twist_tolerance
+        )
         self._w = self._w + cfg.relaxation * dw
         self._phi = self._phi + cfg.relaxation * dphi
         return response, converged
 
-    def iterate(self, loads_on: Callable[[ElasticShape | None], AeroLoads], semi_span: float) -> CoupledSolution:
+    def iterate(
+        self, loads_on: Callable[[ElasticShape | None], AeroLoads], semi_span: float
+    ) -> CoupledSolution:
         """The loads `loads_on` gives for the current shape, and the beam's answer to them, repeated
         from the shape it answers until the two agree to tolerance (the rigid wing: once)."""
         if self.structure.rigid:
             return CoupledSolution(loads_on(None), None, 1, True)
-        for iteration in range(1, self.settings.max_iterations + 1):
+        for iteration in range(1, self.settings.max_iterations + 1):  # noqa: B007 (the count is returned)
             loads = loads_on(self.shape(semi_span))
             response, converged = self.update(loads, semi_span)
             if converged:
@@ -128,7 +134,9 @@ def wake_settings(scenario: Scenario) -> WakeSettings:
     """The scenario's wake: its truncation length becomes rows of (initial airspeed x dt)."""
     wake, dt = scenario.wake, scenario.simulation.dt
     rows = max(1, round(wake.length / (scenario.flight.airspeed * dt)))
-    return WakeSettings(max_rows=rows, core_radius=wake.core_radius, free=wake.free, far_wake=wake.far_wake)
+    return WakeSettings(
+        max_rows=rows, core_radius=wake.core_radius, free=wake.free, far_wake=wake.far_wake
+    )
 
 
 class CoupledAero:
@@ -141,9 +149,15 @@ class CoupledAero:
 
     def __init__(self, scenario: Scenario):
         lattice = scenario.lattice
-        self.settings = LatticeSettings(lattice.n_span, lattice.n_chord, lattice.span_spacing,
-                                        lattice.chord_spacing, True, lattice.core_radius,
-                                        lattice.elastic_geometry)
+        self.settings = LatticeSettings(
+            lattice.n_span,
+            lattice.n_chord,
+            lattice.span_spacing,
+            lattice.chord_spacing,
+            True,
+            lattice.core_radius,
+            lattice.elastic_geometry,
+        )
         self.scenario = scenario
         self.dt = scenario.simulation.dt
         self.free_wake = scenario.simulation.aero_model == "free_wake"
@@ -170,7 +184,9 @@ class CoupledAero:
         flight = self.scenario.flight
         if not self.free_wake:
             solution = self.wing.iterate(
-                lambda shape: self._solver.trim(airspeed, flight.air_density, flight.weight, shape), 0.5 * span)
+                lambda shape: self._solver.trim(airspeed, flight.air_density, flight.weight, shape),
+                0.5 * span,
+            )
         else:
             solution = self._free_wake_step(0.5 * span, airspeed)
         self.unconverged_steps += not solution.converged
@@ -183,7 +199,9 @@ class CoupledAero:
         trials = []
 
         def fly(shape: ElasticShape | None) -> AeroLoads:
-            trials.append(solver.trim_trial(self.dt, airspeed, flight.air_density, flight.weight, shape))
+            trials.append(
+                solver.trim_trial(self.dt, airspeed, flight.air_density, flight.weight, shape)
+            )
             return trials[-1].loads
 
         self.wing.extrapolate()

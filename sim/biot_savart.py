@@ -37,8 +37,9 @@ def _with_image(kernel, points: np.ndarray, mirror: bool, *args) -> np.ndarray:
     return both[: points.shape[0]] + both[points.shape[0] :] * MIRROR
 
 
-def segment_velocity(points: np.ndarray, a: np.ndarray, b: np.ndarray, core_radius: float,
-                     mirror: bool = False) -> np.ndarray:
+def segment_velocity(
+    points: np.ndarray, a: np.ndarray, b: np.ndarray, core_radius: float, mirror: bool = False
+) -> np.ndarray:
     """Velocity (P, S, 3) induced at points (P, 3) by unit-strength segments a -> b (S, 3 each)."""
     return _with_image(_segments, points, mirror, a, b, core_radius)
 
@@ -57,20 +58,33 @@ def _segments(points: np.ndarray, a: np.ndarray, b: np.ndarray, core_radius: flo
     n2 = np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z) + _TINY
     r0x, r0y, r0z = r0[:, 0], r0[:, 1], r0[:, 2]
     along = r0x * (r1x / n1 - r2x / n2) + r0y * (r1y / n1 - r2y / n2) + r0z * (r1z / n1 - r2z / n2)
-    denom = cx * cx + cy * cy + cz * cz + core_radius * core_radius * (r0x * r0x + r0y * r0y + r0z * r0z)
+    denom = (
+        cx * cx
+        + cy * cy
+        + cz * cz
+        + core_radius * core_radius * (r0x * r0x + r0y * r0y + r0z * r0z)
+    )
     scale = _INV_4PI * along / (denom + _TINY)
     return np.stack([cx * scale, cy * scale, cz * scale], axis=-1)
 
 
-def semi_infinite_velocity(points: np.ndarray, a: np.ndarray, direction: np.ndarray, core_radius: float,
-                           mirror: bool = False) -> np.ndarray:
+def semi_infinite_velocity(
+    points: np.ndarray,
+    a: np.ndarray,
+    direction: np.ndarray,
+    core_radius: float,
+    mirror: bool = False,
+) -> np.ndarray:
     """Velocity (P, S, 3) at points (P, 3) from unit lines starting at a (S, 3) running to infinity
     along the unit vector direction (3,)."""
-    return _with_image(_semi_infinite, points, mirror, a, np.asarray(direction, dtype=float).ravel(),
-                       core_radius)
+    return _with_image(
+        _semi_infinite, points, mirror, a, np.asarray(direction, dtype=float).ravel(), core_radius
+    )
 
 
-def _semi_infinite(points: np.ndarray, a: np.ndarray, direction: np.ndarray, core_radius: float) -> np.ndarray:
+def _semi_infinite(
+    points: np.ndarray, a: np.ndarray, direction: np.ndarray, core_radius: float
+) -> np.ndarray:
     r = points[:, None, :] - a[None, :, :]
     rx, ry, rz = r[..., 0], r[..., 1], r[..., 2]
     dx, dy, dz = direction
@@ -78,14 +92,21 @@ def _semi_infinite(points: np.ndarray, a: np.ndarray, direction: np.ndarray, cor
     cy = dz * rx - dx * rz
     cz = dx * ry - dy * rx
     norm = np.sqrt(rx * rx + ry * ry + rz * rz) + _TINY
-    scale = _INV_4PI * (1.0 + (dx * rx + dy * ry + dz * rz) / norm) / (
-        cx * cx + cy * cy + cz * cz + core_radius * core_radius + _TINY
+    scale = (
+        _INV_4PI
+        * (1.0 + (dx * rx + dy * ry + dz * rz) / norm)
+        / (cx * cx + cy * cy + cz * cz + core_radius * core_radius + _TINY)
     )
     return np.stack([cx * scale, cy * scale, cz * scale], axis=-1)
 
 
-def ring_lattice_velocity(points: np.ndarray, rings: np.ndarray, core_radius: float, mirror: bool,
-                          steady_direction: np.ndarray | None = None) -> np.ndarray:
+def ring_lattice_velocity(
+    points: np.ndarray,
+    rings: np.ndarray,
+    core_radius: float,
+    mirror: bool,
+    steady_direction: np.ndarray | None = None,
+) -> np.ndarray:
     """Velocity (P, n_r, n_s, 3) at points (P, 3) of each unit ring of the grid rings
     (n_r+1, n_s+1, 3). With steady_direction, the last row carries its steady wake: its rear edges
     are cancelled by the wake, which leaves lines from the last ring-node row to infinity along
@@ -107,8 +128,9 @@ def ring_lattice_velocity(points: np.ndarray, rings: np.ndarray, core_radius: fl
     return velocity
 
 
-def ring_field(points: np.ndarray, rings: np.ndarray, gamma: np.ndarray, core_radius: float,
-               mirror: bool) -> np.ndarray:
+def ring_field(
+    points: np.ndarray, rings: np.ndarray, gamma: np.ndarray, core_radius: float, mirror: bool
+) -> np.ndarray:
     """Velocity (P, 3) induced at points by the ring grid rings (n_r+1, n_s+1, 3) carrying the
     circulations gamma (n_r, n_s)."""
     unit = ring_lattice_velocity(points, rings, core_radius, mirror)

@@ -26,8 +26,13 @@ def _controls() -> tuple[tuple, ...]:
     maps = Path("/proc/self/maps")
     if not maps.exists():
         return ()
-    paths = sorted({line.split()[-1] for line in maps.read_text().splitlines()
-                    if "openblas" in line.lower() and line.rstrip().endswith(".so")})
+    paths = sorted(
+        {
+            line.split()[-1]
+            for line in maps.read_text().splitlines()
+            if "openblas" in line.lower() and line.rstrip().endswith(".so")
+        }
+    )
     controls = []
     for path in paths:
         library = ctypes.CDLL(path)

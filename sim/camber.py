@@ -75,7 +75,9 @@ def _thin_aerofoil_coefficients_per_unit_camber() -> tuple[float, float, float]:
     return zero_lift, a1, a2
 
 
-_ZERO_LIFT_PER_CAMBER, _A1_PER_CAMBER, _A2_PER_CAMBER = _thin_aerofoil_coefficients_per_unit_camber()
+_ZERO_LIFT_PER_CAMBER, _A1_PER_CAMBER, _A2_PER_CAMBER = (
+    _thin_aerofoil_coefficients_per_unit_camber()
+)
 
 
 def zero_lift_angle(eta: float | np.ndarray) -> np.ndarray:

@@ -53,7 +53,9 @@ class ControllerPort:
 
     def __init__(self, controller: object):
         if not callable(getattr(controller, "step", None)):
-            raise ControllerInterfaceError(f"controller {type(controller).__name__} has no step() method")
+            raise ControllerInterfaceError(
+                f"controller {type(controller).__name__} has no step() method"
+            )
         missing = [name for name in OUTPUTS if not hasattr(controller, name)]
         if missing:
             raise ControllerInterfaceError(
@@ -62,7 +64,9 @@ class ControllerPort:
         self.controller = controller
         self._has_fault = hasattr(controller, "fault")
         self._has_mode = hasattr(controller, "mode")
-        self.step_time = 0.0  # s of wall time inside the controller's step() (its computational cost)
+        self.step_time = (
+            0.0  # s of wall time inside the controller's step() (its computational cost)
+        )
         self.calls = 0
 
     def exchange(self, sensors: Sensors) -> Commands:

@@ -19,7 +19,6 @@ saturating: a gust-sized disturbance the morphing can absorb, not one that ends 
 from dataclasses import dataclass
 
 import numpy as np
-
 from aerolang.sim.planform import Planform
 from aerolang.sim.scenario import FlightConfig, WingConfig
 
@@ -34,7 +33,11 @@ class AirspeedSchedule:
 
     @classmethod
     def from_config(cls, flight: FlightConfig) -> "AirspeedSchedule":
-        return cls(flight.airspeed, tuple(s.time for s in flight.steps), tuple(s.airspeed for s in flight.steps))
+        return cls(
+            flight.airspeed,
+            tuple(s.time for s in flight.steps),
+            tuple(s.airspeed for s in flight.steps),
+        )
 
     def __call__(self, t: float) -> float:
         """Airspeed at time t; a step takes effect at its own time (to within 1 ns of rounding)."""
@@ -54,7 +57,9 @@ def level_flight_cl(weight: float, rho: float, airspeed: float, area: float) -> 
 
 def planform(wing: WingConfig, span: float) -> Planform:
     """The case-study planform at span b (chord law stretched with the span)."""
-    return Planform(span=span, root_chord=wing.root_chord, taper=wing.taper, elastic_axis=wing.elastic_axis)
+    return Planform(
+        span=span, root_chord=wing.root_chord, taper=wing.taper, elastic_axis=wing.elastic_axis
+    )
 
 
 def trim_span(wing: WingConfig, weight: float, rho: float, airspeed: float, cl: float) -> float:

@@ -40,7 +40,9 @@ class ElasticShape:
             arrays[name] = value
         y, w, phi = arrays["y_nodes"], arrays["w"], arrays["phi"]
         if not w.size == phi.size == y.size:
-            raise ValueError("elastic.w and elastic.phi must have one value per elastic.y_nodes station")
+            raise ValueError(
+                "elastic.w and elastic.phi must have one value per elastic.y_nodes station"
+            )
         if not np.isfinite(y.sum() + w.sum() + phi.sum()):
             bad = next(name for name, value in arrays.items() if not np.all(np.isfinite(value)))
             raise ValueError(f"elastic.{bad} contains a non-finite value")

@@ -17,7 +17,6 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-
 from aerolang.sim.camber import camber_line, camber_slope
 from aerolang.sim.loads import ElasticShape
 from aerolang.sim.planform import Planform
@@ -68,13 +67,22 @@ class LatticeSettings:
             raise ValueError(f"lattice.n_chord must be a positive integer, got {self.n_chord!r}")
         for name in ("span_spacing", "chord_spacing"):
             if getattr(self, name) not in SPACINGS:
-                raise ValueError(f"lattice.{name} must be one of {SPACINGS}, got {getattr(self, name)!r}")
+                raise ValueError(
+                    f"lattice.{name} must be one of {SPACINGS}, got {getattr(self, name)!r}"
+                )
         if not np.isfinite(self.core_radius) or self.core_radius < 0.0:
-            raise ValueError(f"lattice.core_radius must be a length >= 0 m, got {self.core_radius!r}")
-        for name, allowed in (("elastic_geometry", ELASTIC_GEOMETRIES), ("normals", NORMALS),
-                              ("span_control", SPAN_CONTROLS)):
+            raise ValueError(
+                f"lattice.core_radius must be a length >= 0 m, got {self.core_radius!r}"
+            )
+        for name, allowed in (
+            ("elastic_geometry", ELASTIC_GEOMETRIES),
+            ("normals", NORMALS),
+            ("span_control", SPAN_CONTROLS),
+        ):
             if getattr(self, name) not in allowed:
-                raise ValueError(f"lattice.{name} must be one of {allowed}, got {getattr(self, name)!r}")
+                raise ValueError(
+                    f"lattice.{name} must be one of {allowed}, got {getattr(self, name)!r}"
+                )
 
     @property
     def modelled_span_panels(self) -> int:
@@ -154,10 +162,10 @@ def chordwise_stations(settings: LatticeSettings) -> np.ndarray:
 class _Template:
     """The parts of a lattice that depend only on the settings and the camber (cached)."""
 
-    unit_y: np.ndarray        # spanwise stations for a unit semi-span
-    fraction: np.ndarray      # control-point fraction of each strip
-    xc: np.ndarray            # chordwise stations x/c
-    zc: np.ndarray            # camber line z/c at xc
+    unit_y: np.ndarray  # spanwise stations for a unit semi-span
+    fraction: np.ndarray  # control-point fraction of each strip
+    xc: np.ndarray  # chordwise stations x/c
+    zc: np.ndarray  # camber line z/c at xc
     control_slope: np.ndarray  # camber slope at the control points' x/c, (n_c, 1)
 
 
@@ -165,8 +173,13 @@ class _Template:
 def _template(settings: LatticeSettings, eta: float) -> _Template:
     xc = chordwise_stations(settings)
     xc_control = xc[:-1] + 0.75 * np.diff(xc)
-    return _Template(spanwise_stations(1.0, settings), spanwise_collocation_fraction(settings), xc,
-                     camber_line(eta, xc), camber_slope(eta, xc_control)[:, None])
+    return _Template(
+        spanwise_stations(1.0, settings),
+        spanwise_collocation_fraction(settings),
+        xc,
+        camber_line(eta, xc),
+        camber_slope(eta, xc_control)[:, None],
+    )
 
 
 def build_lattice(
@@ -212,7 +225,9 @@ def build_lattice(
     slope = template.control_slope
     tx = cos_c + slope * sin_c
     tz = slope * cos_c - sin_c
-    span = 0.25 * (corners[:-1, 1:] - corners[:-1, :-1]) + 0.75 * (corners[1:, 1:] - corners[1:, :-1])
+    span = 0.25 * (corners[:-1, 1:] - corners[:-1, :-1]) + 0.75 * (
+        corners[1:, 1:] - corners[1:, :-1]
+    )
     normals = np.empty(span.shape)
     normals[..., 0] = -tz * span[..., 1]
     normals[..., 1] = tz * span[..., 0] - tx * span[..., 2]
@@ -238,16 +253,17 @@ def elastic_stations(planform: Planform, elastic: ElasticShape) -> np.ndarray:
     return elastic.y_nodes * (planform.semi_span / reach)
 
 
-
-
 def linearised_normals(lattice: Lattice, planform: Planform, elastic: ElasticShape) -> np.ndarray:
     """Control-point normals (n_c, n_s, 3) of the rigid lattice turned by the elastic shape: nose-up
     by the local twist (about y), then tip-up by the local bending slope dw/dy (about x)."""
     stations = elastic_stations(planform, elastic)
     y_control = lattice.collocation[0, :, 1]
     twist = np.interp(np.abs(y_control), stations, elastic.phi)
-    slope = np.interp(np.abs(y_control), 0.5 * (stations[1:] + stations[:-1]),
-                      np.diff(elastic.w) / np.diff(stations)) * np.sign(y_control)
+    slope = np.interp(
+        np.abs(y_control),
+        0.5 * (stations[1:] + stations[:-1]),
+        np.diff(elastic.w) / np.diff(stations),
+    ) * np.sign(y_control)
     n = lattice.normals
     cos_t, sin_t, cos_b, sin_b = np.cos(twist), np.sin(twist), np.cos(slope), np.sin(slope)
     turned = np.empty_like(n)

@@ -5,8 +5,8 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
 # file stem -> (column, axis label, scale applied to the column)
 PANELS = {
@@ -21,7 +21,9 @@ PANELS = {
 }
 
 
-def write_plots(runs: dict[str, "object"], directory: Path, target_cl: float | None = None) -> list[Path]:
+def write_plots(
+    runs: dict[str, "object"], directory: Path, target_cl: float | None = None
+) -> list[Path]:
     """One PNG per quantity with every run overlaid (`runs`: label -> TimeSeries), plus an overview."""
     directory.mkdir(parents=True, exist_ok=True)
     written = []
@@ -32,7 +34,9 @@ def write_plots(runs: dict[str, "object"], directory: Path, target_cl: float | N
         fig.savefig(path, dpi=110)
         plt.close(fig)
         written.append(path)
-    fig, axes = plt.subplots(len(PANELS), 1, figsize=(8, 2.0 * len(PANELS)), sharex=True, layout="constrained")
+    fig, axes = plt.subplots(
+        len(PANELS), 1, figsize=(8, 2.0 * len(PANELS)), sharex=True, layout="constrained"
+    )
     for ax, (column, label, scale) in zip(axes, PANELS.values()):
         _draw(ax, runs, column, label, scale, target_cl if column == "cl" else None)
     path = directory / "overview.png"

@@ -21,7 +21,6 @@ from functools import cache
 from pathlib import Path
 
 import numpy as np
-
 from aerolang.sim.loads import AeroLoads
 
 TABLE_PATH = Path(__file__).with_name("naca2412_polar.csv")
@@ -40,8 +39,10 @@ class SectionPolar:
         """True where a lookup is inside the table (no clamping)."""
         log_re = np.log(reynolds)
         return (
-            (cl >= self.cl[0]) & (cl <= self.cl[-1])
-            & (log_re >= self.log_reynolds[0]) & (log_re <= self.log_reynolds[-1])
+            (cl >= self.cl[0])
+            & (cl <= self.cl[-1])
+            & (log_re >= self.log_reynolds[0])
+            & (log_re <= self.log_reynolds[-1])
             & (self.eta[0] <= eta <= self.eta[-1])
         )
 
@@ -80,8 +81,9 @@ def _fill_stall_gaps(cd: np.ndarray) -> np.ndarray:
     return filled
 
 
-def wing_profile_drag(loads: AeroLoads, eta: float, dynamic_viscosity: float,
-                      polar: SectionPolar | None = None) -> float:
+def wing_profile_drag(
+    loads: AeroLoads, eta: float, dynamic_viscosity: float, polar: SectionPolar | None = None
+) -> float:
     """Profile drag of the whole wing, N: strip theory, D_p = 2 sum q c cd(cl_local, eta, Re) dy.
 
     Each strip of the half-wing gets the section drag at its own lift coefficient and Reynolds

@@ -22,7 +22,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-
 from aerolang.sim.actuators import Actuator, ActuatorPair
 from aerolang.sim.aeroelastic import CoupledAero
 from aerolang.sim.blas_threads import single_threaded_blas
@@ -50,7 +49,10 @@ COLUMNS = {
     "camber_cmd": ("1", "camber command held on the actuator"),
     "tip_deflection": ("m", "spar tip deflection, up positive"),
     "tip_twist": ("rad", "spar tip twist, nose-up positive"),
-    "max_section_cl": ("1", "largest strip lift coefficient (stall margin: the section polar's attached range)"),
+    "max_section_cl": (
+        "1",
+        "largest strip lift coefficient (stall margin: the section polar's attached range)",
+    ),
     "iterations": ("1", "lattice solves in the aeroelastic iteration of this step"),
     "fault": ("1", "controller fault flag (-1: the controller has none)"),
     "mode": ("1", "controller mode (-1: the controller has none)"),
@@ -107,8 +109,14 @@ class SimulationResult:
 Progress = Callable[[float], None]
 
 
-def _settling_times(t: np.ndarray, cl: np.ndarray, target: float, band: float,
-                    step_times: tuple[float, ...], end: float) -> tuple[float | None, ...]:
+def _settling_times(
+    t: np.ndarray,
+    cl: np.ndarray,
+    target: float,
+    band: float,
+    step_times: tuple[float, ...],
+    end: float,
+) -> tuple[float | None, ...]:
     times = []
     bounds = list(step_times) + [end]
     for start, stop in itertools.pairwise(bounds):
@@ -130,19 +138,25 @@ def initial_span(scenario: Scenario) -> float:
         return wing.initial_span
     span = trim_span(wing, flight.weight, flight.air_density, flight.airspeed, flight.target_cl)
     if not wing.span_min <= span <= wing.span_max:
-        raise ScenarioError("wing.initial_span", f"the trimmed span {span:.3f} m at {flight.airspeed:g} m/s is "
-                            f"outside the span limits [{wing.span_min:g}, {wing.span_max:g}] m; give one")
+        raise ScenarioError(
+            "wing.initial_span",
+            f"the trimmed span {span:.3f} m at {flight.airspeed:g} m/s is "
+            f"outside the span limits [{wing.span_min:g}, {wing.span_max:g}] m; give one",
+        )
     return span
 
 
-def simulate(scenario: Scenario, controller: object | None = None,
-             progress: Progress | None = None) -> SimulationResult:
+def simulate(
+    scenario: Scenario, controller: object | None = None, progress: Progress | None = None
+) -> SimulationResult:
     """Fly the scenario; `controller` defaults to the reference controller when control is enabled."""
     with single_threaded_blas():
         return _fly(scenario, controller, progress)
 
 
-def _fly(scenario: Scenario, controller: object | None, progress: Progress | None) -> SimulationResult:
+def _fly(
+    scenario: Scenario, controller: object | None, progress: Progress | None
+) -> SimulationResult:
     started = time.perf_counter()
     if scenario.control.enabled and controller is None:
         controller = ReferenceController(scenario.simulation.controller_period)
@@ -179,28 +193,51 @@ def _fly(scenario: Scenario, controller: object | None, progress: Progress | Non
         try:
             solution = aero.solve(span, camber, airspeed)
         except ValueError as error:
-            raise SimulationError(f"at t = {t:.2f} s (V = {airspeed:g} m/s, b = {span:.3f} m, "
-                                  f"eta = {camber:.3f}): {error}") from None
+            raise SimulationError(
+                f"at t = {t:.2f} s (V = {airspeed:g} m/s, b = {span:.3f} m, "
+                f"eta = {camber:.3f}): {error}"
+            ) from None
         loads = solution.loads
         profile = wing_profile_drag(loads, camber, flight.dynamic_viscosity, polar)
         cl_meas = loads.CL + noise[n, 0]
         if port is not None and n % stride == 0:
             try:
                 # Plain Python floats: a generated class or a cffi struct gets the same type either way.
-                out = port.exchange(Sensors(float(cl_meas), float(airspeed + noise[n, 1]), span, camber))
+                out = port.exchange(
+                    Sensors(float(cl_meas), float(airspeed + noise[n, 1]), span, camber)
+                )
             except Exception as error:  # the controller is user code: report where it failed
-                raise SimulationError(f"at t = {t:.2f} s: the controller's step() raised "
-                                      f"{type(error).__name__}: {error}") from error
+                raise SimulationError(
+                    f"at t = {t:.2f} s: the controller's step() raised "
+                    f"{type(error).__name__}: {error}"
+                ) from error
             if finite_commands(out):
                 commands = np.array([out.span_cmd, out.camber_cmd])
             else:
                 invalid_commands += 1
             fault = -1 if out.fault is None else int(out.fault)
             mode = -1 if out.mode is None else out.mode
-        row = (t, airspeed, loads.CL, cl_meas, loads.alpha, loads.lift, loads.induced_drag, profile,
-               loads.lift / (loads.induced_drag + profile), span, camber, commands[0], commands[1],
-               solution.tip_deflection, solution.tip_twist, float(np.max(loads.cl_local)), solution.iterations,
-               fault, mode)
+        row = (
+            t,
+            airspeed,
+            loads.CL,
+            cl_meas,
+            loads.alpha,
+            loads.lift,
+            loads.induced_drag,
+            profile,
+            loads.lift / (loads.induced_drag + profile),
+            span,
+            camber,
+            commands[0],
+            commands[1],
+            solution.tip_deflection,
+            solution.tip_twist,
+            float(np.max(loads.cl_local)),
+            solution.iterations,
+            fault,
+            mode,
+        )
         for name, value in zip(COLUMNS, row):
             record[name][n] = value
         state = rk4_step(actuators.derivative(commands), t, state, dt)
@@ -215,12 +252,24 @@ def _fly(scenario: Scenario, controller: object | None, progress: Progress | Non
         cl_rmse=float(np.sqrt(np.mean((record["cl"] - target) ** 2))),
         mean_span=float(np.mean(record["span"])),
         mean_camber=float(np.mean(record["camber"])),
-        settling_times=_settling_times(record["t"], record["cl"], target, band,
-                                       tuple(s.time for s in flight.steps), n_steps * dt),
+        settling_times=_settling_times(
+            record["t"],
+            record["cl"],
+            target,
+            band,
+            tuple(s.time for s in flight.steps),
+            n_steps * dt,
+        ),
         settling_band=band,
         max_iterations=int(np.max(record["iterations"])),
         unconverged_steps=aero.unconverged_steps,
         invalid_commands=invalid_commands,
     )
-    return SimulationResult(scenario, series, metrics, time.perf_counter() - started,
-                            0 if port is None else port.calls, 0.0 if port is None else port.step_time)
+    return SimulationResult(
+        scenario,
+        series,
+        metrics,
+        time.perf_counter() - started,
+        0 if port is None else port.calls,
+        0.0 if port is None else port.step_time,
+    )

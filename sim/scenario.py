@@ -32,11 +32,23 @@ class ScenarioError(ValueError):
 # --- units -------------------------------------------------------------------------------------
 # Dimension exponents (kg, m, s) and the factor to SI of each accepted unit symbol.
 _UNIT_SYMBOLS: dict[str, tuple[tuple[int, int, int], float]] = {
-    "1": ((0, 0, 0), 1.0), "rad": ((0, 0, 0), 1.0), "deg": ((0, 0, 0), math.pi / 180.0),
-    "m": ((0, 1, 0), 1.0), "cm": ((0, 1, 0), 1e-2), "mm": ((0, 1, 0), 1e-3), "km": ((0, 1, 0), 1e3),
-    "kg": ((1, 0, 0), 1.0), "g": ((1, 0, 0), 1e-3),
-    "s": ((0, 0, 1), 1.0), "ms": ((0, 0, 1), 1e-3), "min": ((0, 0, 1), 60.0), "h": ((0, 0, 1), 3600.0),
-    "N": ((1, 1, -2), 1.0), "Pa": ((1, -1, -2), 1.0), "kPa": ((1, -1, -2), 1e3), "GPa": ((1, -1, -2), 1e9),
+    "1": ((0, 0, 0), 1.0),
+    "rad": ((0, 0, 0), 1.0),
+    "deg": ((0, 0, 0), math.pi / 180.0),
+    "m": ((0, 1, 0), 1.0),
+    "cm": ((0, 1, 0), 1e-2),
+    "mm": ((0, 1, 0), 1e-3),
+    "km": ((0, 1, 0), 1e3),
+    "kg": ((1, 0, 0), 1.0),
+    "g": ((1, 0, 0), 1e-3),
+    "s": ((0, 0, 1), 1.0),
+    "ms": ((0, 0, 1), 1e-3),
+    "min": ((0, 0, 1), 60.0),
+    "h": ((0, 0, 1), 3600.0),
+    "N": ((1, 1, -2), 1.0),
+    "Pa": ((1, -1, -2), 1.0),
+    "kPa": ((1, -1, -2), 1e3),
+    "GPa": ((1, -1, -2), 1e9),
 }
 _FACTOR = re.compile(r"^([A-Za-z]+|1)(?:\^(-?\d+))?$")
 _QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
@@ -64,11 +76,15 @@ def parse_unit(text: str) -> tuple[tuple[int, int, int], float]:
 def _quantity(path: str, value: Any, unit: str) -> float:
     """A number in the field's unit, from a number or a 'value unit' string."""
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise ScenarioError(path, f"expected a number in {unit}, got {type(value).__name__} {value!r}")
+        raise ScenarioError(
+            path, f"expected a number in {unit}, got {type(value).__name__} {value!r}"
+        )
     if isinstance(value, str):
         match = _QUANTITY.match(value)
         if not match:
-            raise ScenarioError(path, f"expected a number or a quantity such as '1.0 {unit}', got {value!r}")
+            raise ScenarioError(
+                path, f"expected a number or a quantity such as '1.0 {unit}', got {value!r}"
+            )
         number, given = float(match.group(1)), match.group(2) or "1"
         try:
             given_dimension, given_factor = parse_unit(given)
@@ -85,11 +101,27 @@ def _quantity(path: str, value: Any, unit: str) -> float:
 
 
 # --- field declarations ------------------------------------------------------------------------
-def quantity(default: float, unit: str, doc: str, *, low: float | None = None, high: float | None = None,
-             low_open: bool = False) -> Any:
+def quantity(
+    default: float,
+    unit: str,
+    doc: str,
+    *,
+    low: float | None = None,
+    high: float | None = None,
+    low_open: bool = False,
+) -> Any:
     """A real-valued field in `unit`, optionally bounded (low < x if low_open, else low <= x)."""
-    return field(default=default, metadata={"kind": "quantity", "unit": unit, "doc": doc,
-                                            "low": low, "high": high, "low_open": low_open})
+    return field(
+        default=default,
+        metadata={
+            "kind": "quantity",
+            "unit": unit,
+            "doc": doc,
+            "low": low,
+            "high": high,
+            "low_open": low_open,
+        },
+    )
 
 
 def integer(default: int, doc: str, *, low: int) -> Any:
@@ -101,7 +133,9 @@ def flag(default: bool, doc: str) -> Any:
 
 
 def choice(default: str, options: tuple[str, ...], doc: str) -> Any:
-    return field(default=default, metadata={"kind": "choice", "unit": "", "doc": doc, "options": options})
+    return field(
+        default=default, metadata={"kind": "choice", "unit": "", "doc": doc, "options": options}
+    )
 
 
 def _check_field(path: str, value: Any, meta: dict) -> Any:
@@ -110,7 +144,10 @@ def _check_field(path: str, value: Any, meta: dict) -> Any:
         value = _quantity(path, value, meta["unit"])
         low, high = meta["low"], meta["high"]
         if low is not None and (value <= low if meta["low_open"] else value < low):
-            raise ScenarioError(path, f"must be {'>' if meta['low_open'] else '>='} {low:g} {meta['unit']}, got {value:g}")
+            raise ScenarioError(
+                path,
+                f"must be {'>' if meta['low_open'] else '>='} {low:g} {meta['unit']}, got {value:g}",
+            )
         if high is not None and value > high:
             raise ScenarioError(path, f"must be <= {high:g} {meta['unit']}, got {value:g}")
         return value
@@ -122,7 +159,9 @@ def _check_field(path: str, value: Any, meta: dict) -> Any:
         return value
     if kind == "flag":
         if not isinstance(value, bool):
-            raise ScenarioError(path, f"expected true or false, got {type(value).__name__} {value!r}")
+            raise ScenarioError(
+                path, f"expected true or false, got {type(value).__name__} {value!r}"
+            )
         return value
     if value not in meta["options"]:
         raise ScenarioError(path, f"must be one of {', '.join(meta['options'])}, got {value!r}")
@@ -151,12 +190,25 @@ class SimulationConfig(_Section):
 
     SECTION = "simulation"
     duration: float = quantity(120.0, "s", "simulated time", low=0.0, low_open=True)
-    dt: float = quantity(0.01, "s", "RK4 step of the actuator states; the aero and the beam are solved once per step",
-                         low=0.0, low_open=True)
-    controller_period: float = quantity(0.01, "s", "interval between controller step() calls; a multiple of dt",
-                                        low=0.0, low_open=True)
-    aero_model: str = choice("quasi_steady", AERO_MODELS,
-                             "quasi_steady: steady vortex lattice each step; free_wake: unsteady lattice with a free wake")
+    dt: float = quantity(
+        0.01,
+        "s",
+        "RK4 step of the actuator states; the aero and the beam are solved once per step",
+        low=0.0,
+        low_open=True,
+    )
+    controller_period: float = quantity(
+        0.01,
+        "s",
+        "interval between controller step() calls; a multiple of dt",
+        low=0.0,
+        low_open=True,
+    )
+    aero_model: str = choice(
+        "quasi_steady",
+        AERO_MODELS,
+        "quasi_steady: steady vortex lattice each step; free_wake: unsteady lattice with a free wake",
+    )
 
 
 @dataclass(frozen=True, slots=True)
@@ -178,21 +230,44 @@ class FlightConfig(_Section):
     """Vehicle, air and airspeed schedule (level flight: lift equals weight)."""
 
     SECTION = "flight"
-    mass: float = quantity(1.25, "kg", "vehicle mass; the wing carries its whole weight", low=0.0, low_open=True)
-    gravity: float = quantity(9.80665, "m/s^2", "gravitational acceleration", low=0.0, low_open=True)
-    air_density: float = quantity(1.225, "kg/m^3", "air density (ISA sea level)", low=0.0, low_open=True)
-    dynamic_viscosity: float = quantity(1.789e-5, "Pa*s", "air dynamic viscosity, for the section Reynolds number",
-                                        low=0.0, low_open=True)
-    airspeed: float = quantity(12.0, "m/s", "airspeed from t = 0 until the first step", low=0.0, low_open=True)
-    steps: tuple[AirspeedStep, ...] = field(default_factory=_default_steps,
-                                            metadata={"doc": "airspeed steps, times strictly increasing"})
-    target_cl: float = quantity(0.8, "1", "lift coefficient the metrics measure against (CL*)",
-                                low=0.0, low_open=True, high=1.5)
+    mass: float = quantity(
+        1.25, "kg", "vehicle mass; the wing carries its whole weight", low=0.0, low_open=True
+    )
+    gravity: float = quantity(
+        9.80665, "m/s^2", "gravitational acceleration", low=0.0, low_open=True
+    )
+    air_density: float = quantity(
+        1.225, "kg/m^3", "air density (ISA sea level)", low=0.0, low_open=True
+    )
+    dynamic_viscosity: float = quantity(
+        1.789e-5,
+        "Pa*s",
+        "air dynamic viscosity, for the section Reynolds number",
+        low=0.0,
+        low_open=True,
+    )
+    airspeed: float = quantity(
+        12.0, "m/s", "airspeed from t = 0 until the first step", low=0.0, low_open=True
+    )
+    steps: tuple[AirspeedStep, ...] = field(
+        default_factory=_default_steps,
+        metadata={"doc": "airspeed steps, times strictly increasing"},
+    )
+    target_cl: float = quantity(
+        0.8,
+        "1",
+        "lift coefficient the metrics measure against (CL*)",
+        low=0.0,
+        low_open=True,
+        high=1.5,
+    )
 
     def __post_init__(self) -> None:
         self._validate(self.SECTION)
         if not isinstance(self.steps, (list, tuple)):
-            raise ScenarioError("flight.steps", f"expected a list of {{time, airspeed}} tables, got {self.steps!r}")
+            raise ScenarioError(
+                "flight.steps", f"expected a list of {{time, airspeed}} tables, got {self.steps!r}"
+            )
         steps = tuple(_as_step(f"flight.steps[{i}]", s) for i, s in enumerate(self.steps))
         for i in range(1, len(steps)):
             if steps[i].time <= steps[i - 1].time:
@@ -218,17 +293,37 @@ class WingConfig(_Section):
     """Planform, morphing travel and initial (or, without a controller, fixed) wing shape."""
 
     SECTION = "wing"
-    root_chord: float = quantity(0.25, "m", "chord at the plane of symmetry", low=0.0, low_open=True)
+    root_chord: float = quantity(
+        0.25, "m", "chord at the plane of symmetry", low=0.0, low_open=True
+    )
     taper: float = quantity(0.6, "1", "tip chord / root chord", low=0.0, low_open=True, high=1.0)
-    elastic_axis: float = quantity(0.30, "1", "chordwise position of the spar (elastic axis), fraction of chord",
-                                   low=0.0, high=1.0)
-    span_min: float = quantity(0.7, "m", "shortest span of the telescoping mechanism", low=0.0, low_open=True)
-    span_max: float = quantity(1.0, "m", "longest span of the telescoping mechanism", low=0.0, low_open=True)
-    camber_min: float = quantity(0.12, "1", "lowest camber parameter eta of the morphing section", low=0.0)
-    camber_max: float = quantity(0.24, "1", "highest camber parameter eta of the morphing section", low=0.0)
-    initial_span: float | None = field(default=None, metadata={
-        "doc": "span at t = 0 in m; omitted (the default): the span that trims at target_cl at the initial "
-               "airspeed (the aircraft starts in trimmed cruise)", "unit": "m"})
+    elastic_axis: float = quantity(
+        0.30,
+        "1",
+        "chordwise position of the spar (elastic axis), fraction of chord",
+        low=0.0,
+        high=1.0,
+    )
+    span_min: float = quantity(
+        0.7, "m", "shortest span of the telescoping mechanism", low=0.0, low_open=True
+    )
+    span_max: float = quantity(
+        1.0, "m", "longest span of the telescoping mechanism", low=0.0, low_open=True
+    )
+    camber_min: float = quantity(
+        0.12, "1", "lowest camber parameter eta of the morphing section", low=0.0
+    )
+    camber_max: float = quantity(
+        0.24, "1", "highest camber parameter eta of the morphing section", low=0.0
+    )
+    initial_span: float | None = field(
+        default=None,
+        metadata={
+            "doc": "span at t = 0 in m; omitted (the default): the span that trims at target_cl at the initial "
+            "airspeed (the aircraft starts in trimmed cruise)",
+            "unit": "m",
+        },
+    )
     initial_camber: float = quantity(0.18, "1", "camber parameter eta at t = 0", low=0.0)
 
     def __post_init__(self) -> None:
@@ -236,16 +331,24 @@ class WingConfig(_Section):
         if not self.span_min < self.span_max:
             raise ScenarioError("wing.span_max", f"must exceed wing.span_min = {self.span_min:g} m")
         if not self.camber_min < self.camber_max:
-            raise ScenarioError("wing.camber_max", f"must exceed wing.camber_min = {self.camber_min:g}")
+            raise ScenarioError(
+                "wing.camber_max", f"must exceed wing.camber_min = {self.camber_min:g}"
+            )
         if self.initial_span is not None:
             span = _quantity("wing.initial_span", self.initial_span, "m")
             if not self.span_min <= span <= self.span_max:
-                raise ScenarioError("wing.initial_span", f"{span:g} m is outside the span limits "
-                                    f"[{self.span_min:g}, {self.span_max:g}] m")
+                raise ScenarioError(
+                    "wing.initial_span",
+                    f"{span:g} m is outside the span limits "
+                    f"[{self.span_min:g}, {self.span_max:g}] m",
+                )
             object.__setattr__(self, "initial_span", span)
         if not self.camber_min <= self.initial_camber <= self.camber_max:
-            raise ScenarioError("wing.initial_camber", f"{self.initial_camber:g} is outside the camber limits "
-                                f"[{self.camber_min:g}, {self.camber_max:g}]")
+            raise ScenarioError(
+                "wing.initial_camber",
+                f"{self.initial_camber:g} is outside the camber limits "
+                f"[{self.camber_min:g}, {self.camber_max:g}]",
+            )
 
 
 @dataclass(frozen=True, slots=True)
@@ -254,10 +357,16 @@ class StructureConfig(_Section):
 
     SECTION = "structure"
     rigid: bool = flag(False, "infinitely stiff wing (no beam solve)")
-    bending_stiffness: float = quantity(17.18, "N*m^2", "EI of the spar (8/6 mm pultruded carbon tube, E 125 GPa)",
-                                        low=0.0, low_open=True)
-    torsional_stiffness: float = quantity(1.374, "N*m^2", "GJ of the spar (same tube, G12 5 GPa)",
-                                          low=0.0, low_open=True)
+    bending_stiffness: float = quantity(
+        17.18,
+        "N*m^2",
+        "EI of the spar (8/6 mm pultruded carbon tube, E 125 GPa)",
+        low=0.0,
+        low_open=True,
+    )
+    torsional_stiffness: float = quantity(
+        1.374, "N*m^2", "GJ of the spar (same tube, G12 5 GPa)", low=0.0, low_open=True
+    )
     n_elements: int = integer(32, "finite-difference elements along the half span", low=4)
 
 
@@ -266,13 +375,25 @@ class AeroelasticConfig(_Section):
     """The per-step fixed-point iteration loads -> deflections -> lattice shape."""
 
     SECTION = "aeroelastic"
-    deflection_tolerance: float = quantity(1e-5, "m", "converged when no node's deflection moves more than this",
-                                           low=0.0, low_open=True)
-    twist_tolerance: float = quantity(1e-5, "rad", "... and no node's twist moves more than this",
-                                      low=0.0, low_open=True)
+    deflection_tolerance: float = quantity(
+        1e-5,
+        "m",
+        "converged when no node's deflection moves more than this",
+        low=0.0,
+        low_open=True,
+    )
+    twist_tolerance: float = quantity(
+        1e-5, "rad", "... and no node's twist moves more than this", low=0.0, low_open=True
+    )
     max_iterations: int = integer(30, "iterations before the step is reported unconverged", low=1)
-    relaxation: float = quantity(1.0, "1", "under-relaxation of the shape update (1 = plain fixed point)",
-                                 low=0.0, low_open=True, high=1.0)
+    relaxation: float = quantity(
+        1.0,
+        "1",
+        "under-relaxation of the shape update (1 = plain fixed point)",
+        low=0.0,
+        low_open=True,
+        high=1.0,
+    )
 
 
 @dataclass(frozen=True, slots=True)
@@ -284,14 +405,21 @@ class LatticeConfig(_Section):
     n_chord: int = integer(4, "chordwise panels", low=1)
     span_spacing: str = choice("cosine", SPACINGS, "spanwise panel spacing")
     chord_spacing: str = choice("uniform", SPACINGS, "chordwise panel spacing")
-    core_radius: float = quantity(1e-4, "m", "vortex core radius of the regularised Biot-Savart kernel", low=0.0)
-    elastic_geometry: str = choice("exact", ("exact", "linearised"),
-                                   "exact: the elastic shape moves the lattice; linearised: it turns the normals only")
+    core_radius: float = quantity(
+        1e-4, "m", "vortex core radius of the regularised Biot-Savart kernel", low=0.0
+    )
+    elastic_geometry: str = choice(
+        "exact",
+        ("exact", "linearised"),
+        "exact: the elastic shape moves the lattice; linearised: it turns the normals only",
+    )
 
     def __post_init__(self) -> None:
         self._validate(self.SECTION)
         if self.n_span % 2:
-            raise ScenarioError("lattice.n_span", f"must be even (a symmetric half-wing), got {self.n_span}")
+            raise ScenarioError(
+                "lattice.n_span", f"must be even (a symmetric half-wing), got {self.n_span}"
+            )
 
 
 @dataclass(frozen=True, slots=True)
@@ -299,13 +427,29 @@ class WakeConfig(_Section):
     """Free-wake settings (used when simulation.aero_model = free_wake)."""
 
     SECTION = "wake"
-    length: float = quantity(4.8, "m", "wake truncation length; kept as rows of (initial airspeed x dt), "
-                             "4.8 m = 40 rows = 24 mean chords", low=0.0, low_open=True)
-    core_radius: float = quantity(0.01, "m", "Scully core radius of the wake filaments", low=0.0, low_open=True)
-    free: bool = flag(True, "wake nodes move with the local induced velocity (false: with the freestream)")
-    far_wake: bool = flag(True, "continue the truncated wake to infinity with a horseshoe of its oldest row")
-    warmup: float = quantity(2.0, "s", "flown at the initial state before t = 0 so the run starts on a developed "
-                             "wake", low=0.0)
+    length: float = quantity(
+        4.8,
+        "m",
+        "wake truncation length; kept as rows of (initial airspeed x dt), "
+        "4.8 m = 40 rows = 24 mean chords",
+        low=0.0,
+        low_open=True,
+    )
+    core_radius: float = quantity(
+        0.01, "m", "Scully core radius of the wake filaments", low=0.0, low_open=True
+    )
+    free: bool = flag(
+        True, "wake nodes move with the local induced velocity (false: with the freestream)"
+    )
+    far_wake: bool = flag(
+        True, "continue the truncated wake to infinity with a horseshoe of its oldest row"
+    )
+    warmup: float = quantity(
+        2.0,
+        "s",
+        "flown at the initial state before t = 0 so the run starts on a developed wake",
+        low=0.0,
+    )
 
 
 @dataclass(frozen=True, slots=True)
@@ -316,7 +460,9 @@ class ActuatorConfig(_Section):
     span_time_constant: float = quantity(0.2, "s", "span servo lag", low=0.0, low_open=True)
     span_rate_limit: float = quantity(0.1, "m/s", "span rate limit", low=0.0, low_open=True)
     camber_time_constant: float = quantity(0.1, "s", "camber servo lag", low=0.0, low_open=True)
-    camber_rate_limit: float = quantity(0.2, "1/s", "camber-parameter rate limit", low=0.0, low_open=True)
+    camber_rate_limit: float = quantity(
+        0.2, "1/s", "camber-parameter rate limit", low=0.0, low_open=True
+    )
 
 
 @dataclass(frozen=True, slots=True)
@@ -333,21 +479,36 @@ class SensorConfig(_Section):
 
     SECTION = "sensors"
     cl_noise: float = quantity(0.0, "1", "standard deviation of the CL reading", low=0.0)
-    airspeed_noise: float = quantity(0.0, "m/s", "standard deviation of the airspeed reading", low=0.0)
+    airspeed_noise: float = quantity(
+        0.0, "m/s", "standard deviation of the airspeed reading", low=0.0
+    )
     seed: int = integer(0, "seed of the noise generator (runs are reproducible)", low=0)
 
 
 @dataclass(frozen=True, slots=True)
 class MetricsConfig(_Section):
     SECTION = "metrics"
-    settling_band: float = quantity(0.02, "1", "settled when abs(CL - CL*) stays within this fraction of CL*",
-                                    low=0.0, low_open=True, high=0.5)
+    settling_band: float = quantity(
+        0.02,
+        "1",
+        "settled when abs(CL - CL*) stays within this fraction of CL*",
+        low=0.0,
+        low_open=True,
+        high=0.5,
+    )
 
 
 _SECTIONS = {
-    "simulation": SimulationConfig, "flight": FlightConfig, "wing": WingConfig,
-    "structure": StructureConfig, "aeroelastic": AeroelasticConfig, "lattice": LatticeConfig,
-    "wake": WakeConfig, "actuators": ActuatorConfig, "control": ControlConfig, "sensors": SensorConfig,
+    "simulation": SimulationConfig,
+    "flight": FlightConfig,
+    "wing": WingConfig,
+    "structure": StructureConfig,
+    "aeroelastic": AeroelasticConfig,
+    "lattice": LatticeConfig,
+    "wake": WakeConfig,
+    "actuators": ActuatorConfig,
+    "control": ControlConfig,
+    "sensors": SensorConfig,
     "metrics": MetricsConfig,
 }
 
@@ -375,18 +536,24 @@ class Scenario:
         sim = self.simulation
         ratio = sim.controller_period / sim.dt
         if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
-            raise ScenarioError("simulation.controller_period",
-                                f"{sim.controller_period:g} s is not a whole multiple of dt = {sim.dt:g} s")
+            raise ScenarioError(
+                "simulation.controller_period",
+                f"{sim.controller_period:g} s is not a whole multiple of dt = {sim.dt:g} s",
+            )
         if sim.duration / sim.dt > 1e8:
             raise ScenarioError("simulation.dt", f"{sim.duration / sim.dt:.3g} steps is too many")
         steps = sim.duration / sim.dt
         if abs(steps - round(steps)) > 1e-6 * steps:
-            raise ScenarioError("simulation.duration",
-                                f"{sim.duration:g} s is not a whole number of steps dt = {sim.dt:g} s")
+            raise ScenarioError(
+                "simulation.duration",
+                f"{sim.duration:g} s is not a whole number of steps dt = {sim.dt:g} s",
+            )
         for i, step in enumerate(self.flight.steps):
             if step.time >= sim.duration:
-                raise ScenarioError(f"flight.steps[{i}].time",
-                                    f"{step.time:g} s is not before the end of the run ({sim.duration:g} s)")
+                raise ScenarioError(
+                    f"flight.steps[{i}].time",
+                    f"{step.time:g} s is not before the end of the run ({sim.duration:g} s)",
+                )
 
     @property
     def n_steps(self) -> int:
@@ -426,8 +593,10 @@ class Scenario:
     def with_changes(self, **sections: dict) -> "Scenario":
         """A copy with some fields replaced, e.g. with_changes(simulation={"duration": 10.0})."""
         _reject_unknown(sections, _SECTIONS, "")
-        updated = {name: _build(type(getattr(self, name)), values, name, getattr(self, name))
-                   for name, values in sections.items()}
+        updated = {
+            name: _build(type(getattr(self, name)), values, name, getattr(self, name))
+            for name, values in sections.items()
+        }
         return replace(self, **updated)
 
     def to_toml(self) -> str:
@@ -445,8 +614,12 @@ class Scenario:
                 lines.append("steps = []")
             if name == "flight":
                 for step in section.steps:
-                    lines += ["", "[[flight.steps]]", f"time = {_toml_value(step.time)}",
-                              f"airspeed = {_toml_value(step.airspeed)}"]
+                    lines += [
+                        "",
+                        "[[flight.steps]]",
+                        f"time = {_toml_value(step.time)}",
+                        f"airspeed = {_toml_value(step.airspeed)}",
+                    ]
             lines.append("")
         return "\n".join(lines)
 
@@ -478,7 +651,9 @@ def _build(cls: type, values: dict, path: str, base: Any = None) -> Any:
     except ScenarioError as error:
         # A step validates itself as "flight.steps[]"; name the element that failed.
         if cls is AirspeedStep and error.field.startswith(AirspeedStep.SECTION):
-            raise ScenarioError(error.field.replace(AirspeedStep.SECTION, path), error.problem) from None
+            raise ScenarioError(
+                error.field.replace(AirspeedStep.SECTION, path), error.problem
+            ) from None
         raise
 
 
@@ -488,8 +663,22 @@ def field_reference() -> list[tuple[str, str, str, str]]:
     for name, cls in _SECTIONS.items():
         for f in fields(cls):
             default = f.default if f.default is not MISSING else "see below"
-            rows.append((f"{name}.{f.name}", f.metadata.get("unit", ""), str(default), f.metadata.get("doc", "")))
+            rows.append(
+                (
+                    f"{name}.{f.name}",
+                    f.metadata.get("unit", ""),
+                    str(default),
+                    f.metadata.get("doc", ""),
+                )
+            )
             if f.name == "steps":
-                rows += [(f"flight.steps[].{g.name}", g.metadata["unit"], str(g.default), g.metadata["doc"])
-                         for g in fields(AirspeedStep)]
+                rows += [
+                    (
+                        f"flight.steps[].{g.name}",
+                        g.metadata["unit"],
+                        str(g.default),
+                        g.metadata["doc"],
+                    )
+                    for g in fields(AirspeedStep)
+                ]
     return rows

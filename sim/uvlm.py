@@ -24,13 +24,22 @@ from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
-
-from aerolang.sim.aero_ckernel import ring_field, ring_lattice_velocity, segment_velocity, semi_infinite_velocity
+from aerolang.sim.aero_ckernel import (
+    ring_field,
+    ring_lattice_velocity,
+    segment_velocity,
+    semi_infinite_velocity,
+)
 from aerolang.sim.aero_linalg import LUFactors, lu_factor, lu_solve
 from aerolang.sim.camber import max_camber
 from aerolang.sim.loads import AeroLoads, ElasticShape, check_flow
 from aerolang.sim.mesh import (
-    Lattice, LatticeSettings, build_lattice, cross, linearised_normals, spanwise_collocation_fraction,
+    Lattice,
+    LatticeSettings,
+    build_lattice,
+    cross,
+    linearised_normals,
+    spanwise_collocation_fraction,
 )
 from aerolang.sim.planform import Planform
 
@@ -57,7 +66,9 @@ class WakeSettings:
         if not isinstance(self.max_rows, int) or self.max_rows < 1:
             raise ValueError(f"wake.max_rows must be a positive integer, got {self.max_rows!r}")
         if not np.isfinite(self.core_radius) or self.core_radius <= 0.0:
-            raise ValueError(f"wake.core_radius must be a positive length in m, got {self.core_radius!r}")
+            raise ValueError(
+                f"wake.core_radius must be a positive length in m, got {self.core_radius!r}"
+            )
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -65,14 +76,14 @@ class WingSystem:
     """Geometry-dependent operators of the wing lattice (no wake)."""
 
     lattice: Lattice
-    factors: LUFactors           # LU of the wing-on-wing normal-wash matrix (closed rings)
-    normals: np.ndarray          # (n_p, 3) control-point normals of the boundary condition (with
-                                 # elastic_geometry="linearised": turned by the elastic shape)
-    bound_points: np.ndarray     # (n_p, 3) where bound-edge forces are evaluated
-    bound_edges: np.ndarray      # (n_p, 3) bound edge vectors
+    factors: LUFactors  # LU of the wing-on-wing normal-wash matrix (closed rings)
+    normals: np.ndarray  # (n_p, 3) control-point normals of the boundary condition (with
+    # elastic_geometry="linearised": turned by the elastic shape)
+    bound_points: np.ndarray  # (n_p, 3) where bound-edge forces are evaluated
+    bound_edges: np.ndarray  # (n_p, 3) bound edge vectors
     bound_from_wing: np.ndarray  # (n_p, n_p, 3) velocity at bound points per unit ring circulation
     panel_area_normal: np.ndarray  # (n_p, 3) panel area times unit normal
-    panel_centres: np.ndarray    # (n_p, 3)
+    panel_centres: np.ndarray  # (n_p, 3)
     strip_width: np.ndarray
     strip_station: np.ndarray
 
@@ -85,8 +96,13 @@ class FreeWakeUVLM:
     wake is kept; `reset` removes the wake (impulsive start on the next step).
     """
 
-    def __init__(self, planform: Planform, eta: float, settings: LatticeSettings | None = None,
-                 wake: WakeSettings | None = None):
+    def __init__(
+        self,
+        planform: Planform,
+        eta: float,
+        settings: LatticeSettings | None = None,
+        wake: WakeSettings | None = None,
+    ):
         self.settings = settings or LatticeSettings()
         self.wake = wake or WakeSettings()
         self._systems: OrderedDict[bytes | None, WingSystem] = OrderedDict()
@@ -103,7 +119,7 @@ class FreeWakeUVLM:
 
     def reset(self) -> None:
         self.time = 0.0
-        self.wake_nodes: np.ndarray | None = None   # (n_w+1, n_s+1, 3), newest row first
+        self.wake_nodes: np.ndarray | None = None  # (n_w+1, n_s+1, 3), newest row first
         self.wake_gamma = np.zeros((0, self.settings.modelled_span_panels))
         self.truncated = False
         self._gamma_previous: np.ndarray | None = None
@@ -122,9 +138,11 @@ class FreeWakeUVLM:
                 normals = linearised_normals(rigid.lattice, self.planform, elastic).reshape(-1, 3)
                 found = dataclasses.replace(rigid, normals=normals)
             else:
-                found = assemble_wing_system(build_lattice(self.planform, self.eta, self.settings, elastic),
-                                             spanwise_collocation_fraction(self.settings),
-                                             self.settings.core_radius)
+                found = assemble_wing_system(
+                    build_lattice(self.planform, self.eta, self.settings, elastic),
+                    spanwise_collocation_fraction(self.settings),
+                    self.settings.core_radius,
+                )
             self._systems[key] = found
             if len(self._systems) > CACHE_SIZE:
                 self._systems.popitem(last=False)
@@ -132,7 +150,9 @@ class FreeWakeUVLM:
             self._systems.move_to_end(key)
         return found
 
-    def step(self, dt: float, V: float, alpha: float, rho: float, elastic: ElasticShape | None = None) -> AeroLoads:
+    def step(
+        self, dt: float, V: float, alpha: float, rho: float, elastic: ElasticShape | None = None
+    ) -> AeroLoads:
         """Advance by dt at the given freestream; the loads are those at the end of the step."""
         check_flow(V, alpha, rho)
         self._check_dt(dt)
@@ -141,16 +161,30 @@ class FreeWakeUVLM:
         self._finish(stage, dt, V, alpha, gamma)
         return loads
 
-    def trim_step(self, dt: float, V: float, rho: float, lift: float,
-                  elastic: ElasticShape | None = None, tolerance: float = 1e-9) -> AeroLoads:
+    def trim_step(
+        self,
+        dt: float,
+        V: float,
+        rho: float,
+        lift: float,
+        elastic: ElasticShape | None = None,
+        tolerance: float = 1e-9,
+    ) -> AeroLoads:
         """Advance by dt at the angle of attack for which the wing carries `lift` [N] at the end of
         the step (secant iteration on alpha; the wake and its velocities are computed once)."""
         trial = self.trim_trial(dt, V, rho, lift, elastic, tolerance)
         self.commit(trial)
         return trial.loads
 
-    def trim_trial(self, dt: float, V: float, rho: float, lift: float,
-                   elastic: ElasticShape | None = None, tolerance: float = 1e-9) -> "Trial":
+    def trim_trial(
+        self,
+        dt: float,
+        V: float,
+        rho: float,
+        lift: float,
+        elastic: ElasticShape | None = None,
+        tolerance: float = 1e-9,
+    ) -> Trial:
         """The trimmed step by dt on this elastic shape, without advancing: the wake is shed and
         held, so trials of several shapes (the aeroelastic iteration) see the same wake, and the
         one flown is then `commit`ted."""
@@ -168,16 +202,20 @@ class FreeWakeUVLM:
             a0, l0 = a1, l1
             a1 = a1 + (lift - l1[0].lift) / slope
             if not abs(a1) <= MAX_ALPHA:
-                raise ValueError(f"lift {lift:.3g} N needs an angle of attack beyond 30 deg at V = {V:.3g} m/s")
+                raise ValueError(
+                    f"lift {lift:.3g} N needs an angle of attack beyond 30 deg at V = {V:.3g} m/s"
+                )
             l1 = stage.loads(dt, V, a1, rho)
             if abs(l1[0].lift - lift) <= tolerance * max(abs(lift), 1.0):
                 break
         else:
-            raise ArithmeticError(f"free-wake trim did not converge to lift {lift:.6g} N in 20 iterations")
+            raise ArithmeticError(
+                f"free-wake trim did not converge to lift {lift:.6g} N in 20 iterations"
+            )
         loads, gamma = l1
         return Trial(stage, loads, gamma, dt, V, a1, self.time)
 
-    def commit(self, trial: "Trial") -> None:
+    def commit(self, trial: Trial) -> None:
         """Advance by the trial's step: convect the wake and keep the wing's circulation."""
         if trial.time != self.time:
             raise ValueError("a trial step can be committed once, at the time it was made")
@@ -188,7 +226,7 @@ class FreeWakeUVLM:
         if not np.isfinite(dt) or dt <= 0.0:
             raise ValueError(f"time step dt must be positive in s, got {dt!r}")
 
-    def _begin(self, system: WingSystem) -> "_Stage":
+    def _begin(self, system: WingSystem) -> _Stage:
         trailing = system.lattice.rings[-1]
         if self.wake_nodes is None:
             nodes, gamma = trailing[None].copy(), self.wake_gamma
@@ -197,13 +235,19 @@ class FreeWakeUVLM:
             gamma = np.concatenate([self._gamma_previous[-1][None], self.wake_gamma])
         truncated = self.truncated
         if gamma.shape[0] > self.wake.max_rows:
-            nodes, gamma, truncated = nodes[: self.wake.max_rows + 1], gamma[: self.wake.max_rows], True
+            nodes, gamma, truncated = (
+                nodes[: self.wake.max_rows + 1],
+                gamma[: self.wake.max_rows],
+                True,
+            )
         return _Stage(self, system, nodes, gamma, truncated)
 
-    def _finish(self, stage: "_Stage", dt: float, V: float, alpha: float, gamma: np.ndarray) -> None:
+    def _finish(self, stage: _Stage, dt: float, V: float, alpha: float, gamma: np.ndarray) -> None:
         freestream = V * np.array([np.cos(alpha), 0.0, np.sin(alpha)])
         if self.wake.free:
-            velocity = freestream + stage.velocity_at(stage.nodes.reshape(-1, 3), gamma, self.wake.core_radius)
+            velocity = freestream + stage.velocity_at(
+                stage.nodes.reshape(-1, 3), gamma, self.wake.core_radius
+            )
             nodes = stage.nodes + dt * velocity.reshape(stage.nodes.shape)
         else:
             nodes = stage.nodes + dt * freestream
@@ -217,7 +261,7 @@ class FreeWakeUVLM:
 class Trial:
     """A trimmed step not yet taken (`FreeWakeUVLM.trim_trial`)."""
 
-    stage: "_Stage"
+    stage: _Stage
     loads: AeroLoads
     gamma: np.ndarray
     dt: float
@@ -229,9 +273,21 @@ class Trial:
 class _Stage:
     """One step after shedding: the wing system, the wake at its new rows, and their fields."""
 
-    def __init__(self, model: FreeWakeUVLM, system: WingSystem, nodes: np.ndarray, gamma: np.ndarray,
-                 truncated: bool):
-        self.model, self.system, self.nodes, self.gamma, self.truncated = model, system, nodes, gamma, truncated
+    def __init__(
+        self,
+        model: FreeWakeUVLM,
+        system: WingSystem,
+        nodes: np.ndarray,
+        gamma: np.ndarray,
+        truncated: bool,
+    ):
+        self.model, self.system, self.nodes, self.gamma, self.truncated = (
+            model,
+            system,
+            nodes,
+            gamma,
+            truncated,
+        )
         lattice = system.lattice
         n_p = system.normals.shape[0]
         points = np.concatenate([lattice.collocation.reshape(-1, 3), system.bound_points])
@@ -263,7 +319,9 @@ class _Stage:
         leg_strength = np.diff(last_gamma, prepend=0.0, append=0.0)  # node j: Gamma_(j-1) - Gamma_j
         return np.einsum("psk,s->pk", rear, last_gamma) - np.einsum("psk,s->pk", legs, leg_strength)
 
-    def velocity_at(self, points: np.ndarray, wing_gamma: np.ndarray, core_radius: float) -> np.ndarray:
+    def velocity_at(
+        self, points: np.ndarray, wing_gamma: np.ndarray, core_radius: float
+    ) -> np.ndarray:
         """Induced velocity of wing and wake at arbitrary points (wake convection)."""
         rings = self.system.lattice.rings
         wing = ring_field(points, rings, wing_gamma, core_radius, self.system.lattice.symmetric)
@@ -277,7 +335,11 @@ class _Stage:
         rhs = -(system.normals @ freestream) - self.wake_wash
         gamma = lu_solve(system.factors, rhs).reshape(n_c, n_s)
         bound = np.diff(gamma, axis=0, prepend=0.0).ravel()
-        local = freestream + np.einsum("pqk,q->pk", system.bound_from_wing, gamma.ravel()) + self.wake_at_bound
+        local = (
+            freestream
+            + np.einsum("pqk,q->pk", system.bound_from_wing, gamma.ravel())
+            + self.wake_at_bound
+        )
         force = rho * bound[:, None] * cross(local, system.bound_edges)
         rate = (gamma - (0.0 if self.previous is None else self.previous)) / dt
         unsteady = rho * rate.ravel()[:, None] * system.panel_area_normal
@@ -291,8 +353,12 @@ class _Stage:
         arm_bound = system.bound_points.reshape(n_c, n_s, 3) - axis[None]
         arm_panel = system.panel_centres.reshape(n_c, n_s, 3) - axis[None]
         f_b, f_u = force.reshape(n_c, n_s, 3), unsteady.reshape(n_c, n_s, 3)
-        moment_strip = (arm_bound[..., 2] * f_b[..., 0] - arm_bound[..., 0] * f_b[..., 2]
-                        + arm_panel[..., 2] * f_u[..., 0] - arm_panel[..., 0] * f_u[..., 2]).sum(axis=0)
+        moment_strip = (
+            arm_bound[..., 2] * f_b[..., 0]
+            - arm_bound[..., 0] * f_b[..., 2]
+            + arm_panel[..., 2] * f_u[..., 0]
+            - arm_panel[..., 0] * f_u[..., 2]
+        ).sum(axis=0)
         halves = 2.0 if system.lattice.symmetric else 1.0
         lift, drag = halves * lift_strip.sum(), halves * drag_strip.sum()
         dynamic_pressure = 0.5 * rho * V * V
@@ -304,13 +370,24 @@ class _Stage:
         with np.errstate(divide="ignore", invalid="ignore"):
             alpha_induced = np.where(lift_strip != 0.0, drag_strip / lift_strip, 0.0)
         loads = AeroLoads(
-            CL=lift / (dynamic_pressure * area), CDi=drag / (dynamic_pressure * area),
-            lift=float(lift), induced_drag=float(drag), area=area, alpha=float(alpha), V=float(V),
-            rho=float(rho), y=y[starboard], strip_width=width[starboard], chord=chord[starboard],
-            lift_per_span=lift_per_span[starboard], moment_per_span=(moment_strip / width)[starboard],
+            CL=lift / (dynamic_pressure * area),
+            CDi=drag / (dynamic_pressure * area),
+            lift=float(lift),
+            induced_drag=float(drag),
+            area=area,
+            alpha=float(alpha),
+            V=float(V),
+            rho=float(rho),
+            y=y[starboard],
+            strip_width=width[starboard],
+            chord=chord[starboard],
+            lift_per_span=lift_per_span[starboard],
+            moment_per_span=(moment_strip / width)[starboard],
             cl_local=(lift_per_span / (dynamic_pressure * chord))[starboard],
-            alpha_induced=alpha_induced[starboard], circulation=gamma[-1][starboard],
-            elastic_axis=self.model.planform.elastic_axis, drag_method="near-field",
+            alpha_induced=alpha_induced[starboard],
+            circulation=gamma[-1][starboard],
+            elastic_axis=self.model.planform.elastic_axis,
+            drag_method="near-field",
             CDi_near_field=drag / (dynamic_pressure * area),
         )
         return loads, gamma
@@ -321,19 +398,30 @@ def assemble_wing_system(lattice: Lattice, fraction: np.ndarray, core_radius: fl
     n_p = n_c * n_s
     rings = lattice.rings
     bound_a, bound_b = rings[:-1, :-1], rings[:-1, 1:]
-    bound_points = ((1.0 - fraction)[:, None] * bound_a + fraction[:, None] * bound_b).reshape(-1, 3)
+    bound_points = ((1.0 - fraction)[:, None] * bound_a + fraction[:, None] * bound_b).reshape(
+        -1, 3
+    )
     points = np.concatenate([lattice.collocation.reshape(-1, 3), bound_points])
-    velocity = ring_lattice_velocity(points, rings, core_radius, lattice.symmetric).reshape(2 * n_p, n_p, 3)
+    velocity = ring_lattice_velocity(points, rings, core_radius, lattice.symmetric).reshape(
+        2 * n_p, n_p, 3
+    )
     normals = lattice.normals.reshape(-1, 3)
     matrix = np.einsum("pqk,pk->pq", velocity[:n_p], normals)
     corners = lattice.corners
-    area_normal = 0.5 * cross(corners[1:, 1:] - corners[:-1, :-1], corners[:-1, 1:] - corners[1:, :-1])
+    area_normal = 0.5 * cross(
+        corners[1:, 1:] - corners[:-1, :-1], corners[:-1, 1:] - corners[1:, :-1]
+    )
     centres = 0.25 * (corners[1:, 1:] + corners[:-1, :-1] + corners[:-1, 1:] + corners[1:, :-1])
     width = np.diff(lattice.strip_y)
     return WingSystem(
-        lattice=lattice, factors=lu_factor(matrix), normals=normals,
-        bound_points=bound_points, bound_edges=(bound_b - bound_a).reshape(-1, 3),
-        bound_from_wing=velocity[n_p:], panel_area_normal=area_normal.reshape(-1, 3),
-        panel_centres=centres.reshape(-1, 3), strip_width=width,
+        lattice=lattice,
+        factors=lu_factor(matrix),
+        normals=normals,
+        bound_points=bound_points,
+        bound_edges=(bound_b - bound_a).reshape(-1, 3),
+        bound_from_wing=velocity[n_p:],
+        panel_area_normal=area_normal.reshape(-1, 3),
+        panel_centres=centres.reshape(-1, 3),
+        strip_width=width,
         strip_station=lattice.strip_y[:-1] + fraction * width,
     )

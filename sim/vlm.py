@@ -20,13 +20,16 @@ from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
-
 from aerolang.sim.aero_ckernel import ring_lattice_velocity
 from aerolang.sim.aero_linalg import LUFactors, lu_factor, lu_solve
 from aerolang.sim.camber import max_camber
 from aerolang.sim.loads import AeroLoads, ElasticShape, check_flow
 from aerolang.sim.mesh import (
-    Lattice, LatticeSettings, build_lattice, linearised_normals, spanwise_collocation_fraction,
+    Lattice,
+    LatticeSettings,
+    build_lattice,
+    linearised_normals,
+    spanwise_collocation_fraction,
 )
 from aerolang.sim.planform import Planform
 
@@ -47,17 +50,17 @@ class SteadySystem:
     """
 
     lattice: Lattice
-    factors: LUFactors           # LU factors of the influence matrix
-    gamma_x: np.ndarray          # (n_c, n_s) ring circulation for a unit freestream along x
-    gamma_z: np.ndarray          # (n_c, n_s) ring circulation for a unit freestream along z
-    strip_width: np.ndarray      # (n_s,) [m]
-    strip_station: np.ndarray    # (n_s,) spanwise station of each strip's control points [m]
-    trefftz: np.ndarray          # (n_s, n_s): strip circulation -> integral of v_n ds on each wake strip
-    near_x: np.ndarray           # (n_c*n_s, n_c*n_s): bound drag form, x part (see _near_field_forms)
+    factors: LUFactors  # LU factors of the influence matrix
+    gamma_x: np.ndarray  # (n_c, n_s) ring circulation for a unit freestream along x
+    gamma_z: np.ndarray  # (n_c, n_s) ring circulation for a unit freestream along z
+    strip_width: np.ndarray  # (n_s,) [m]
+    strip_station: np.ndarray  # (n_s,) spanwise station of each strip's control points [m]
+    trefftz: np.ndarray  # (n_s, n_s): strip circulation -> integral of v_n ds on each wake strip
+    near_x: np.ndarray  # (n_c*n_s, n_c*n_s): bound drag form, x part (see _near_field_forms)
     near_z: np.ndarray
-    moment_x: np.ndarray         # (n_c, n_s): nose-up moment arm factors of rho V Gamma_b
+    moment_x: np.ndarray  # (n_c, n_s): nose-up moment arm factors of rho V Gamma_b
     moment_z: np.ndarray
-    reduced: "ReducedLoads"
+    reduced: ReducedLoads
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -69,25 +72,39 @@ class ReducedLoads:
     strip_z: np.ndarray
     v_n_ds_x: np.ndarray
     v_n_ds_z: np.ndarray
-    moment_xx: np.ndarray        # per strip, times rho V^2 cos^2 a
-    moment_xz: np.ndarray        # times rho V^2 cos a sin a
-    moment_zz: np.ndarray        # times rho V^2 sin^2 a
-    near_drag: np.ndarray        # (4,): times rho V^2 (cos^3, cos^2 sin, cos sin^2, sin^3)
+    moment_xx: np.ndarray  # per strip, times rho V^2 cos^2 a
+    moment_xz: np.ndarray  # times rho V^2 cos a sin a
+    moment_zz: np.ndarray  # times rho V^2 sin^2 a
+    near_drag: np.ndarray  # (4,): times rho V^2 (cos^3, cos^2 sin, cos sin^2, sin^3)
 
 
-def reduce_loads(gamma_x: np.ndarray, gamma_z: np.ndarray, trefftz: np.ndarray, near_x: np.ndarray,
-                 near_z: np.ndarray, moment_x: np.ndarray, moment_z: np.ndarray) -> ReducedLoads:
+def reduce_loads(
+    gamma_x: np.ndarray,
+    gamma_z: np.ndarray,
+    trefftz: np.ndarray,
+    near_x: np.ndarray,
+    near_z: np.ndarray,
+    moment_x: np.ndarray,
+    moment_z: np.ndarray,
+) -> ReducedLoads:
     bx, bz = bound_circulation(gamma_x), bound_circulation(gamma_z)
     sx, sz = gamma_x[-1], gamma_z[-1]
-    bound = np.stack([bx.ravel(), bz.ravel()])        # (2, n_p): rows x, z
+    bound = np.stack([bx.ravel(), bz.ravel()])  # (2, n_p): rows x, z
     gamma = np.column_stack([gamma_x.ravel(), gamma_z.ravel()])
     # D / (rho V^2) = (c bx + s bz) . (c Nx + s Nz) . (c gx + s gz); f[i, j] = b_i . N . g_j
     fx, fz = bound @ near_x @ gamma, bound @ near_z @ gamma
-    near = np.array([fx[0, 0], fx[0, 1] + fz[0, 0] + fx[1, 0], fz[0, 1] + fx[1, 1] + fz[1, 0], fz[1, 1]])
+    near = np.array(
+        [fx[0, 0], fx[0, 1] + fz[0, 0] + fx[1, 0], fz[0, 1] + fx[1, 1] + fz[1, 0], fz[1, 1]]
+    )
     return ReducedLoads(
-        strip_x=sx, strip_z=sz, v_n_ds_x=trefftz @ sx, v_n_ds_z=trefftz @ sz,
-        moment_xx=np.sum(bx * moment_x, axis=0), moment_xz=np.sum(bx * moment_z + bz * moment_x, axis=0),
-        moment_zz=np.sum(bz * moment_z, axis=0), near_drag=near,
+        strip_x=sx,
+        strip_z=sz,
+        v_n_ds_x=trefftz @ sx,
+        v_n_ds_z=trefftz @ sz,
+        moment_xx=np.sum(bx * moment_x, axis=0),
+        moment_xz=np.sum(bx * moment_z + bz * moment_x, axis=0),
+        moment_zz=np.sum(bz * moment_z, axis=0),
+        near_drag=near,
     )
 
 
@@ -115,7 +132,9 @@ class SteadyVLM:
             else:
                 found = assemble_steady_system(
                     build_lattice(self.planform, self.eta, self.settings, elastic),
-                    spanwise_collocation_fraction(self.settings), self.settings.core_radius)
+                    spanwise_collocation_fraction(self.settings),
+                    self.settings.core_radius,
+                )
             self._systems[key] = found
             if len(self._systems) > CACHE_SIZE:
                 self._systems.popitem(last=False)
@@ -123,18 +142,25 @@ class SteadyVLM:
             self._systems.move_to_end(key)
         return found
 
-    def solve(self, V: float, alpha: float, rho: float, elastic: ElasticShape | None = None) -> AeroLoads:
+    def solve(
+        self, V: float, alpha: float, rho: float, elastic: ElasticShape | None = None
+    ) -> AeroLoads:
         check_flow(V, alpha, rho)
         return steady_loads(self.system(elastic), self.planform, V, alpha, rho)
 
-    def trim(self, V: float, rho: float, lift: float, elastic: ElasticShape | None = None) -> AeroLoads:
+    def trim(
+        self, V: float, rho: float, lift: float, elastic: ElasticShape | None = None
+    ) -> AeroLoads:
         """Loads at the angle of attack (nearest zero) where the whole wing's lift equals `lift` [N]."""
         check_flow(V, 0.0, rho)
         if not np.isfinite(lift):
             raise ValueError(f"required lift must be finite in N, got {lift!r}")
         system = self.system(elastic)
         # lift = rho V^2 (cos a * lx + sin a * lz) = rho V^2 R cos(a - phase)
-        lx, lz = system.reduced.strip_x @ system.strip_width, system.reduced.strip_z @ system.strip_width
+        lx, lz = (
+            system.reduced.strip_x @ system.strip_width,
+            system.reduced.strip_z @ system.strip_width,
+        )
         amplitude, phase = np.hypot(lx, lz), np.arctan2(lz, lx)
         ratio = lift / (rho * V * V * amplitude * self._halves())
         alpha = phase - np.arccos(ratio) if abs(ratio) <= 1.0 else np.inf
@@ -148,7 +174,9 @@ class SteadyVLM:
         return 2.0 if self.settings.symmetric else 1.0
 
 
-def assemble_steady_system(lattice: Lattice, fraction: np.ndarray, core_radius: float) -> SteadySystem:
+def assemble_steady_system(
+    lattice: Lattice, fraction: np.ndarray, core_radius: float
+) -> SteadySystem:
     n_c, n_s = lattice.shape
     symmetric = lattice.symmetric
     points = lattice.collocation.reshape(-1, 3)
@@ -158,8 +186,9 @@ def assemble_steady_system(lattice: Lattice, fraction: np.ndarray, core_radius: 
     on_bound = ((1.0 - fraction)[:, None] * bound_a + fraction[:, None] * bound_b).reshape(-1, 3)
     n_panels = n_c * n_s
     # one kernel pass for the control points and the bound-edge points of the drag check
-    velocity = ring_lattice_velocity(np.concatenate([points, on_bound]), lattice.rings, core_radius,
-                                     symmetric, X_AXIS).reshape(2 * n_panels, n_panels, 3)
+    velocity = ring_lattice_velocity(
+        np.concatenate([points, on_bound]), lattice.rings, core_radius, symmetric, X_AXIS
+    ).reshape(2 * n_panels, n_panels, 3)
     matrix = np.einsum("pqk,pk->pq", velocity[:n_panels], normals)
     rhs = -np.column_stack([normals @ X_AXIS, normals @ Z_AXIS])
     factors = lu_factor(matrix)
@@ -170,12 +199,25 @@ def assemble_steady_system(lattice: Lattice, fraction: np.ndarray, core_radius: 
     moment_x, moment_z = _moment_factors(lattice)
     station = lattice.strip_y[:-1] + fraction * strip_width
     trefftz = _trefftz_matrix(trailing_edge, fraction, core_radius, symmetric)
-    return SteadySystem(lattice, factors, gamma_x, gamma_z, strip_width, station, trefftz, near_x, near_z,
-                        moment_x, moment_z,
-                        reduce_loads(gamma_x, gamma_z, trefftz, near_x, near_z, moment_x, moment_z))
+    return SteadySystem(
+        lattice,
+        factors,
+        gamma_x,
+        gamma_z,
+        strip_width,
+        station,
+        trefftz,
+        near_x,
+        near_z,
+        moment_x,
+        moment_z,
+        reduce_loads(gamma_x, gamma_z, trefftz, near_x, near_z, moment_x, moment_z),
+    )
 
 
-def linearised_system(rigid: SteadySystem, planform: Planform, elastic: ElasticShape) -> SteadySystem:
+def linearised_system(
+    rigid: SteadySystem, planform: Planform, elastic: ElasticShape
+) -> SteadySystem:
     """The elastic wing to first order in the deformation: the rigid wing's influence matrix and
     load operators, with the boundary condition on the deformed normals.
 
@@ -190,8 +232,9 @@ def linearised_system(rigid: SteadySystem, planform: Planform, elastic: ElasticS
     rhs = -np.column_stack([nx.ravel(), nz.ravel()])
     solution = lu_solve(rigid.factors, rhs)
     gamma_x, gamma_z = solution[:, 0].reshape(n_c, n_s), solution[:, 1].reshape(n_c, n_s)
-    reduced = reduce_loads(gamma_x, gamma_z, rigid.trefftz, rigid.near_x, rigid.near_z, rigid.moment_x,
-                           rigid.moment_z)
+    reduced = reduce_loads(
+        gamma_x, gamma_z, rigid.trefftz, rigid.near_x, rigid.near_z, rigid.moment_x, rigid.moment_z
+    )
     return dataclasses.replace(rigid, gamma_x=gamma_x, gamma_z=gamma_z, reduced=reduced)
 
 
@@ -202,8 +245,9 @@ def bound_circulation(gamma: np.ndarray) -> np.ndarray:
     return bound
 
 
-def _trefftz_matrix(trailing_edge: np.ndarray, fraction: np.ndarray, core_radius: float,
-                    symmetric: bool) -> np.ndarray:
+def _trefftz_matrix(
+    trailing_edge: np.ndarray, fraction: np.ndarray, core_radius: float, symmetric: bool
+) -> np.ndarray:
     """Matrix T with (T Gamma_strip)_j = integral over wake strip j of the normal induced velocity.
 
     Far downstream the wake is a set of 2-D point vortices at the trailing-edge ring nodes (y, z):
@@ -220,7 +264,11 @@ def _trefftz_matrix(trailing_edge: np.ndarray, fraction: np.ndarray, core_radius
     ry = middle[:, 0, None] - sources[None, :, 0]
     rz = middle[:, 1, None] - sources[None, :, 1]
     # unit vortex along +x: v = (x_hat x r) / (2 pi r^2) = (-r_z, r_y) / (2 pi r^2); v_n ds = v . (-dz, dy)
-    v_n = sign * (rz * step[:, 1, None] + ry * step[:, 0, None]) / (2.0 * np.pi * (ry * ry + rz * rz + core_radius**2))
+    v_n = (
+        sign
+        * (rz * step[:, 1, None] + ry * step[:, 0, None])
+        / (2.0 * np.pi * (ry * ry + rz * rz + core_radius**2))
+    )
     if symmetric:
         v_n = v_n[:, : node_yz.shape[0]] + v_n[:, node_yz.shape[0] :]
     # node k carries Gamma_(k-1) - Gamma_k: the matrix is the difference of neighbouring columns
@@ -253,7 +301,9 @@ def _moment_factors(lattice: Lattice) -> tuple[np.ndarray, np.ndarray]:
     return -arm[..., 0] * edge_y, -arm[..., 2] * edge_y
 
 
-def steady_loads(system: SteadySystem, planform: Planform, V: float, alpha: float, rho: float) -> AeroLoads:
+def steady_loads(
+    system: SteadySystem, planform: Planform, V: float, alpha: float, rho: float
+) -> AeroLoads:
     ca, sa = np.cos(alpha), np.sin(alpha)
     r = system.reduced
     strip_gamma = V * (ca * r.strip_x + sa * r.strip_z)
@@ -261,7 +311,9 @@ def steady_loads(system: SteadySystem, planform: Planform, V: float, alpha: floa
     width = system.strip_width
     rho_v2 = rho * V * V
     lift_per_span = rho * V * strip_gamma
-    moment_per_span = rho_v2 * (ca * ca * r.moment_xx + ca * sa * r.moment_xz + sa * sa * r.moment_zz) / width
+    moment_per_span = (
+        rho_v2 * (ca * ca * r.moment_xx + ca * sa * r.moment_xz + sa * sa * r.moment_zz) / width
+    )
     near_drag = rho_v2 * (r.near_drag @ np.array([ca**3, ca * ca * sa, ca * sa * sa, sa**3]))
     halves = 2.0 if system.lattice.symmetric else 1.0
     lift = halves * float(lift_per_span @ width)
@@ -274,11 +326,21 @@ def steady_loads(system: SteadySystem, planform: Planform, V: float, alpha: floa
     return AeroLoads(
         CL=lift / (dynamic_pressure * area),
         CDi=induced_drag / (dynamic_pressure * area),
-        lift=lift, induced_drag=induced_drag, area=area, alpha=float(alpha), V=float(V), rho=float(rho),
-        y=y[starboard], strip_width=width[starboard], chord=chord[starboard],
-        lift_per_span=lift_per_span[starboard], moment_per_span=moment_per_span[starboard],
+        lift=lift,
+        induced_drag=induced_drag,
+        area=area,
+        alpha=float(alpha),
+        V=float(V),
+        rho=float(rho),
+        y=y[starboard],
+        strip_width=width[starboard],
+        chord=chord[starboard],
+        lift_per_span=lift_per_span[starboard],
+        moment_per_span=moment_per_span[starboard],
         cl_local=(lift_per_span / (dynamic_pressure * chord))[starboard],
-        alpha_induced=(-v_n_ds / (2.0 * V * width))[starboard], circulation=strip_gamma[starboard],
-        elastic_axis=planform.elastic_axis, drag_method="trefftz",
+        alpha_induced=(-v_n_ds / (2.0 * V * width))[starboard],
+        circulation=strip_gamma[starboard],
+        elastic_axis=planform.elastic_axis,
+        drag_method="trefftz",
         CDi_near_field=float(halves * near_drag / (dynamic_pressure * area)),
     )

@@ -9,7 +9,9 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def pytest_addoption(parser):
-    parser.addoption("--update-golden", action="store_true", help="rewrite golden files with the current output")
+    parser.addoption(
+        "--update-golden", action="store_true", help="rewrite golden files with the current output"
+    )
 
 
 class Golden:
@@ -26,9 +28,14 @@ class Golden:
             return
         expected = path.read_text(encoding="utf-8")
         if expected != actual:
-            diff = "".join(difflib.unified_diff(expected.splitlines(True), actual.splitlines(True),
-                                                str(path), "actual"))
-            pytest.fail(f"output differs from {path} (run pytest --update-golden to accept):\n{diff}")
+            diff = "".join(
+                difflib.unified_diff(
+                    expected.splitlines(True), actual.splitlines(True), str(path), "actual"
+                )
+            )
+            pytest.fail(
+                f"output differs from {path} (run pytest --update-golden to accept):\n{diff}"
+            )
 
 
 @pytest.fixture

@@ -27,7 +27,9 @@ def camber_outline(n: int = 201, thickness: float = 1e-4) -> np.ndarray:
     that a peer's 'mean of upper and lower surface' camber line is exactly ours."""
     m, p = ETA * THICKNESS, CAMBER_POSITION
     x = 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, n)))
-    z = np.where(x < p, m / p**2 * (2 * p * x - x * x), m / (1 - p) ** 2 * ((1 - 2 * p) + 2 * p * x - x * x))
+    z = np.where(
+        x < p, m / p**2 * (2 * p * x - x * x), m / (1 - p) ** 2 * ((1 - 2 * p) + 2 * p * x - x * x)
+    )
     upper = np.column_stack([x, z + 0.5 * thickness * np.sin(np.pi * x)])
     lower = np.column_stack([x, z - 0.5 * thickness * np.sin(np.pi * x)])
     return np.concatenate([upper[::-1], lower[1:]])

@@ -8,9 +8,8 @@ import sys
 import numpy as np
 import openaerostruct
 import openmdao.api as om
-from openaerostruct.integration.aerostruct_groups import AerostructGeometry, AerostructPoint
-
 import peer_geometry as g
+from openaerostruct.integration.aerostruct_groups import AerostructGeometry, AerostructPoint
 
 # The simulator's spar (sim/scenario.py StructureConfig): EI 17.18 N m^2, GJ 1.374 N m^2.
 OUTER_RADIUS, WALL, E, G = 0.004, 0.001, 125e9, 5e9
@@ -25,7 +24,9 @@ def half_wing_mesh(eta: float, n_span: int) -> np.ndarray:
     x_le = g.ELASTIC_AXIS * (g.ROOT_CHORD - chord)
     s = np.linspace(0.0, 1.0, g.N_CHORD + 1)
     m, p = eta * g.THICKNESS, g.CAMBER_POSITION
-    camber = np.where(s < p, m / p**2 * (2 * p * s - s * s), m / (1 - p) ** 2 * ((1 - 2 * p) + 2 * p * s - s * s))
+    camber = np.where(
+        s < p, m / p**2 * (2 * p * s - s * s), m / (1 - p) ** 2 * ((1 - 2 * p) + 2 * p * s - s * s)
+    )
     mesh = np.zeros((g.N_CHORD + 1, y.size, 3))
     mesh[:, :, 0] = x_le[None, :] + s[:, None] * chord[None, :]
     mesh[:, :, 1] = y[None, :]
@@ -35,34 +36,79 @@ def half_wing_mesh(eta: float, n_span: int) -> np.ndarray:
 
 def analyse(eta: float, rigid: bool, n_span: int) -> dict:
     surface = {
-        "name": "wing", "symmetry": True, "S_ref_type": "projected", "fem_model_type": "tube",
-        "mesh": half_wing_mesh(eta, n_span), "twist_cp": np.zeros(2),
-        "radius_cp": np.full(2, OUTER_RADIUS), "thickness_cp": np.full(2, WALL),
+        "name": "wing",
+        "symmetry": True,
+        "S_ref_type": "projected",
+        "fem_model_type": "tube",
+        "mesh": half_wing_mesh(eta, n_span),
+        "twist_cp": np.zeros(2),
+        "radius_cp": np.full(2, OUTER_RADIUS),
+        "thickness_cp": np.full(2, WALL),
         # A rigid wing: the same tube a million times stiffer.
-        "E": E * (1e6 if rigid else 1.0), "G": G * (1e6 if rigid else 1.0), "yield": 1e9, "mrho": 1600.0,
-        "fem_origin": g.ELASTIC_AXIS, "wing_weight_ratio": 1.0, "struct_weight_relief": False,
-        "distributed_fuel_weight": False, "exact_failure_constraint": False,
-        "CL0": 0.0, "CD0": 0.0, "k_lam": 0.05, "t_over_c_cp": np.array([g.THICKNESS]), "c_max_t": 0.3,
-        "with_viscous": False, "with_wave": False,
+        "E": E * (1e6 if rigid else 1.0),
+        "G": G * (1e6 if rigid else 1.0),
+        "yield": 1e9,
+        "mrho": 1600.0,
+        "fem_origin": g.ELASTIC_AXIS,
+        "wing_weight_ratio": 1.0,
+        "struct_weight_relief": False,
+        "distributed_fuel_weight": False,
+        "exact_failure_constraint": False,
+        "CL0": 0.0,
+        "CD0": 0.0,
+        "k_lam": 0.05,
+        "t_over_c_cp": np.array([g.THICKNESS]),
+        "c_max_t": 0.3,
+        "with_viscous": False,
+        "with_wave": False,
     }
     prob = om.Problem(reports=False)
     ivc = om.IndepVarComp()
-    for name, value, units in (("v", g.V, "m/s"), ("alpha", g.ALPHA_DEG, "deg"), ("Mach_number", 0.0, None),
-                               ("re", 1e5, "1/m"), ("rho", g.RHO, "kg/m**3"), ("CT", 0.0, "1/s"),
-                               ("R", 1.0, "m"), ("W0", 1.0, "kg"), ("speed_of_sound", 340.0, "m/s"),
-                               ("load_factor", 1.0, None), ("empty_cg", np.zeros(3), "m")):
+    for name, value, units in (
+        ("v", g.V, "m/s"),
+        ("alpha", g.ALPHA_DEG, "deg"),
+        ("Mach_number", 0.0, None),
+        ("re", 1e5, "1/m"),
+        ("rho", g.RHO, "kg/m**3"),
+        ("CT", 0.0, "1/s"),
+        ("R", 1.0, "m"),
+        ("W0", 1.0, "kg"),
+        ("speed_of_sound", 340.0, "m/s"),
+        ("load_factor", 1.0, None),
+        ("empty_cg", np.zeros(3), "m"),
+    ):
         ivc.add_output(name, val=value, units=units)
     prob.model.add_subsystem("prob_vars", ivc, promotes=["*"])
     prob.model.add_subsystem("wing", AerostructGeometry(surface=surface))
     point = AerostructPoint(surfaces=[surface])
-    prob.model.add_subsystem("point", point, promotes_inputs=[
-        "v", "alpha", "Mach_number", "re", "rho", "CT", "R", "W0", "speed_of_sound", "empty_cg", "load_factor"])
-    for source, target in (("local_stiff_transformed", "point.coupled.wing.local_stiff_transformed"),
-                           ("nodes", "point.coupled.wing.nodes"), ("mesh", "point.coupled.wing.mesh"),
-                           ("radius", "point.wing_perf.radius"), ("thickness", "point.wing_perf.thickness"),
-                           ("nodes", "point.wing_perf.nodes"), ("t_over_c", "point.wing_perf.t_over_c"),
-                           ("cg_location", "point.total_perf.wing_cg_location"),
-                           ("structural_mass", "point.total_perf.wing_structural_mass")):
+    prob.model.add_subsystem(
+        "point",
+        point,
+        promotes_inputs=[
+            "v",
+            "alpha",
+            "Mach_number",
+            "re",
+            "rho",
+            "CT",
+            "R",
+            "W0",
+            "speed_of_sound",
+            "empty_cg",
+            "load_factor",
+        ],
+    )
+    for source, target in (
+        ("local_stiff_transformed", "point.coupled.wing.local_stiff_transformed"),
+        ("nodes", "point.coupled.wing.nodes"),
+        ("mesh", "point.coupled.wing.mesh"),
+        ("radius", "point.wing_perf.radius"),
+        ("thickness", "point.wing_perf.thickness"),
+        ("nodes", "point.wing_perf.nodes"),
+        ("t_over_c", "point.wing_perf.t_over_c"),
+        ("cg_location", "point.total_perf.wing_cg_location"),
+        ("structural_mass", "point.total_perf.wing_structural_mass"),
+    ):
         prob.model.connect(f"wing.{source}", target)
     prob.setup()
     solver = prob.model.point.coupled.nonlinear_solver  # OpenAeroStruct's NLBGS with Aitken
@@ -75,7 +121,8 @@ def analyse(eta: float, rigid: bool, n_span: int) -> dict:
         "CDi": float(prob.get_val("point.wing_perf.CDi")[0]),
         "tip_deflection": float(disp[0, 2]),
         "tip_twist": float(disp[0, 4]),  # about +y: nose up positive
-        "EI": E * section, "GJ": G * 2 * section,
+        "EI": E * section,
+        "GJ": G * 2 * section,
     }
 
 
@@ -84,7 +131,10 @@ def main() -> None:
     rigid and elastic, and the elastic flat wing on finer spanwise meshes."""
     result = {"version": openaerostruct.__version__}
     for key, eta in (("flat", 0.0), ("cambered", g.ETA)):
-        result[key] = {"rigid": analyse(eta, True, g.N_SPAN), "elastic": analyse(eta, False, g.N_SPAN)}
+        result[key] = {
+            "rigid": analyse(eta, True, g.N_SPAN),
+            "elastic": analyse(eta, False, g.N_SPAN),
+        }
     result["flat_refined"] = {str(n): analyse(0.0, False, n) for n in g.AEROELASTIC_REFINED_SPANS}
     print(json.dumps(result))
 

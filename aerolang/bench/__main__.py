@@ -16,7 +16,9 @@ def main(argv: list[str]) -> int:
     chosen = argv or topics
     unknown = [t for t in chosen if t not in topics]
     if unknown:
-        print(f"unknown benchmark {', '.join(unknown)}; known: {', '.join(topics)}", file=sys.stderr)
+        print(
+            f"unknown benchmark {', '.join(unknown)}; known: {', '.join(topics)}", file=sys.stderr
+        )
         return 2
     for topic in chosen:
         print(f"== bench {topic}", flush=True)

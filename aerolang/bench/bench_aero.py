@@ -40,12 +40,17 @@ def best_of(call, repeats: int = 7, number: int = 200) -> float:
 def steady_rebuild(settings: LatticeSettings) -> float:
     """A new geometry every call (the span moves by 1 um), so nothing is cached."""
     counter = iter(range(10**9))
-    return best_of(lambda: SteadyVLM(Planform(0.8 + 1e-6 * next(counter)), 0.18, settings).solve(V, ALPHA, RHO))
+    return best_of(
+        lambda: SteadyVLM(Planform(0.8 + 1e-6 * next(counter)), 0.18, settings).solve(V, ALPHA, RHO)
+    )
 
 
 def own_figures() -> dict[str, float]:
     half, full = LatticeSettings(20, 4), LatticeSettings(20, 4, symmetric=False)
-    figures = {"steady_full_ms": 1e3 * steady_rebuild(full), "steady_half_ms": 1e3 * steady_rebuild(half)}
+    figures = {
+        "steady_full_ms": 1e3 * steady_rebuild(full),
+        "steady_half_ms": 1e3 * steady_rebuild(half),
+    }
     solver = SteadyVLM(Planform(0.8), 0.18, half)
     solver.solve(V, ALPHA, RHO)
     figures["cached_trim_us"] = 1e6 * best_of(lambda: solver.trim(V, RHO, 12.3), number=2000)
@@ -63,7 +68,9 @@ def own_figures() -> dict[str, float]:
         model = FreeWakeUVLM(Planform(0.8), 0.18, settings, WakeSettings(max_rows=WAKE_ROWS))
         for _ in range(WAKE_ROWS + 2):
             model.step(DT, V, ALPHA, RHO)
-        figures[name] = 1e3 * best_of(lambda: model.step(DT, V, ALPHA, RHO), repeats=5, number=20)
+        figures[name] = 1e3 * best_of(
+            lambda model=model: model.step(DT, V, ALPHA, RHO), repeats=5, number=20
+        )
     return figures
 
 
@@ -71,16 +78,28 @@ def peer_figures() -> dict[str, float] | str:
     if not PEER_PYTHON.exists():
         return "peers skipped: run `make validate` once to build .venv-validate"
     figures: dict[str, float] = {}
-    for key, script, args in (("aerosandbox_vlm_ms", "peer_aerosandbox.py", ["--timing-only"]),
-                              ("pterasoftware_step_ms", "peer_pterasoftware.py",
-                               ["--timing-only", "--wake-rows", str(WAKE_ROWS)])):
-        result = subprocess.run([str(PEER_PYTHON), str(REPO / "validate" / script), *args],
-                                cwd=REPO / "validate", capture_output=True, text=True, timeout=1800)
+    for key, script, args in (
+        ("aerosandbox_vlm_ms", "peer_aerosandbox.py", ["--timing-only"]),
+        (
+            "pterasoftware_step_ms",
+            "peer_pterasoftware.py",
+            ["--timing-only", "--wake-rows", str(WAKE_ROWS)],
+        ),
+    ):
+        result = subprocess.run(
+            [str(PEER_PYTHON), str(REPO / "validate" / script), *args],
+            cwd=REPO / "validate",
+            capture_output=True,
+            text=True,
+            timeout=1800,
+        )
         if result.returncode == 0:
             measured = json.loads(result.stdout.strip().splitlines()[-1])
             figures[key] = measured["time_ms" if "time_ms" in measured else "step_ms"]
         else:
-            figures[key + "_error"] = "failed: " + (result.stderr.strip().splitlines() or ["no output"])[-1]
+            figures[key + "_error"] = (
+                "failed: " + (result.stderr.strip().splitlines() or ["no output"])[-1]
+            )
     return figures
 
 
@@ -88,11 +107,23 @@ def main() -> None:
     ours = own_figures()
     peers = peer_figures()
     rows = [
-        ("steady solve, 20 x 4 full wing (no symmetry), new geometry", ours["steady_full_ms"], "ms"),
-        ("steady solve, 20 x 4 full wing as 10 x 4 half + image, new geometry", ours["steady_half_ms"], "ms"),
+        (
+            "steady solve, 20 x 4 full wing (no symmetry), new geometry",
+            ours["steady_full_ms"],
+            "ms",
+        ),
+        (
+            "steady solve, 20 x 4 full wing as 10 x 4 half + image, new geometry",
+            ours["steady_half_ms"],
+            "ms",
+        ),
         ("trim on a cached geometry", ours["cached_trim_us"], "us"),
         ("trim on a new elastic shape, exact geometry", ours["elastic_trim_exact_us"], "us"),
-        ("trim on a new elastic shape, linearised geometry", ours["elastic_trim_linearised_us"], "us"),
+        (
+            "trim on a new elastic shape, linearised geometry",
+            ours["elastic_trim_linearised_us"],
+            "us",
+        ),
         (f"free-wake step, half + image, {WAKE_ROWS} wake rows", ours["uvlm_half_ms"], "ms"),
         (f"free-wake step, full wing, {WAKE_ROWS} wake rows", ours["uvlm_full_ms"], "ms"),
     ]
@@ -101,17 +132,31 @@ def main() -> None:
     if isinstance(peers, str):
         lines += ["", peers]
     else:
-        lines += ["", "| peer, same mesh | peer time [ms] | ours [ms] | ratio | target |",
-                  "| --- | --- | --- | --- | --- |"]
+        lines += [
+            "",
+            "| peer, same mesh | peer time [ms] | ours [ms] | ratio | target |",
+            "| --- | --- | --- | --- | --- |",
+        ]
         for key, label, own, target in (
-            ("aerosandbox_vlm_ms", "AeroSandbox VortexLatticeMethod, 20 x 4 full wing", ours["steady_full_ms"], 10),
-            ("pterasoftware_step_ms", f"pterasoftware free-wake UVLM step, 20 x 4, {WAKE_ROWS} rows",
-             ours["uvlm_full_ms"], 5),
+            (
+                "aerosandbox_vlm_ms",
+                "AeroSandbox VortexLatticeMethod, 20 x 4 full wing",
+                ours["steady_full_ms"],
+                10,
+            ),
+            (
+                "pterasoftware_step_ms",
+                f"pterasoftware free-wake UVLM step, 20 x 4, {WAKE_ROWS} rows",
+                ours["uvlm_full_ms"],
+                5,
+            ),
         ):
             if key in peers:
                 ratio = peers[key] / own
-                lines.append(f"| {label} | {peers[key]:.3g} | {own:.3g} | {ratio:.1f}x | >= {target}x "
-                             f"{'met' if ratio >= target else 'NOT met'} |")
+                lines.append(
+                    f"| {label} | {peers[key]:.3g} | {own:.3g} | {ratio:.1f}x | >= {target}x "
+                    f"{'met' if ratio >= target else 'NOT met'} |"
+                )
             else:
                 lines.append(f"| {label} | {peers.get(key + '_error', 'not measured')} | | | |")
     table = "\n".join(lines)
@@ -121,4 +166,5 @@ def main() -> None:
         "# Aerodynamics benchmark (`make bench`, aerolang/bench/bench_aero.py)\n\n"
         f"Latest run: {stamp}, 1-min load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} "
         f"CPUs; process CPU time, best batch of several, ours and the peers alike (V = {V} m/s, "
-        f"alpha = 5 deg, span 0.8 m, camber 0.18).\n\n{table}\n")
+        f"alpha = 5 deg, span 0.8 m, camber 0.18).\n\n{table}\n"
+    )

@@ -120,7 +120,9 @@ def step_ratio(work: Path) -> dict:
     result = compile_source(PITCH.read_bytes(), "examples/pitch.aero", "c")
     emit.emit_module(result.module, work)
     (work / "hand.c").write_text(HAND_WRITTEN)
-    (work / "driver.c").write_text(DRIVER.replace("#include <stdio.h>", "#include <stdio.h>\n#include <stdlib.h>"))
+    (work / "driver.c").write_text(
+        DRIVER.replace("#include <stdio.h>", "#include <stdio.h>\n#include <stdlib.h>")
+    )
     objects = []
     for name in ("pitch.c", "aero_math.c", "hand.c"):
         _run(["gcc", *FLAGS, "-g", "-c", name, "-o", f"{name}.o"], cwd=work)
@@ -133,8 +135,16 @@ def step_ratio(work: Path) -> dict:
     if shutil.which("valgrind"):
         counts = {}
         for fn in ("pitch_PitchPI_step", "hand_pi_step"):
-            done = _run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null",
-                         f"--toggle-collect={fn}", str(work / "bench"), "100000"])
+            done = _run(
+                [
+                    "valgrind",
+                    "--tool=callgrind",
+                    "--callgrind-out-file=/dev/null",
+                    f"--toggle-collect={fn}",
+                    str(work / "bench"),
+                    "100000",
+                ]
+            )
             line = next(ln for ln in done.stderr.splitlines() if "Collected" in ln)
             counts[fn] = int(line.split(":")[-1].strip()) / (7 * 100000)  # 7 runs of 10^5 steps
         figures["generated_ir"] = counts["pitch_PitchPI_step"]
@@ -151,11 +161,27 @@ def _cortexm_sizes(work: Path) -> dict:
 
     sizes = {}
     for name, fn in (("pitch.c", "pitch_PitchPI_step"), ("hand.c", "hand_pi_step")):
-        _run(["arm-none-eabi-gcc", *cortexm.TARGETS["cortex-m4"].arch_flags, *FLAGS, "-ffunction-sections",
-              "-c", name, "-o", f"{name}.m4.o"], cwd=work)
+        _run(
+            [
+                "arm-none-eabi-gcc",
+                *cortexm.TARGETS["cortex-m4"].arch_flags,
+                *FLAGS,
+                "-ffunction-sections",
+                "-c",
+                name,
+                "-o",
+                f"{name}.m4.o",
+            ],
+            cwd=work,
+        )
         listing = _run(["arm-none-eabi-size", "-A", f"{name}.m4.o"], cwd=work).stdout
-        sizes[fn] = next(int(line.split()[1]) for line in listing.splitlines() if line.startswith(f".text.{fn} "))
-    return {"generated_m4_bytes": sizes["pitch_PitchPI_step"], "hand_m4_bytes": sizes["hand_pi_step"]}
+        sizes[fn] = next(
+            int(line.split()[1]) for line in listing.splitlines() if line.startswith(f".text.{fn} ")
+        )
+    return {
+        "generated_m4_bytes": sizes["pitch_PitchPI_step"],
+        "hand_m4_bytes": sizes["hand_pi_step"],
+    }
 
 
 def cffi_overhead(work: Path) -> dict:
@@ -174,7 +200,9 @@ def cffi_overhead(work: Path) -> dict:
         namespace: dict = {}
         exec(compile(path.read_text(), str(path), "exec"), namespace)
         sys.path.pop(0)
-        figures["python_exact_us" if exact else "python_fast_us"] = _per_call(namespace["PitchPI"](), n)
+        figures["python_exact_us" if exact else "python_fast_us"] = _per_call(
+            namespace["PitchPI"](), n
+        )
     return figures
 
 
@@ -196,15 +224,24 @@ def compile_times(work: Path) -> dict:
     out = work / "big"
     compiler = [sys.executable, "-m", "aerolang.cli", str(source), "--target", "c", "-o", str(out)]
     aerolangc = min(_timed(compiler) for _ in range(3))
-    gcc = min(_timed(["gcc", *FLAGS, "-c", str(out / "big.c"), "-o", str(work / "big.o")]) for _ in range(3))
+    gcc = min(
+        _timed(["gcc", *FLAGS, "-c", str(out / "big.c"), "-o", str(work / "big.o")])
+        for _ in range(3)
+    )
     data = source.read_bytes()
     t0 = time.perf_counter()
     result = compile_source(data, "big.aero", "c")
     t1 = time.perf_counter()
     emit.generate(result.module)
     t2 = time.perf_counter()
-    return {"lines": lines, "c_lines": (out / "big.c").read_text().count("\n"), "aerolangc_s": aerolangc,
-            "gcc_s": gcc, "check_s": t1 - t0, "generate_s": t2 - t1}
+    return {
+        "lines": lines,
+        "c_lines": (out / "big.c").read_text().count("\n"),
+        "aerolangc_s": aerolangc,
+        "gcc_s": gcc,
+        "check_s": t1 - t0,
+        "generate_s": t2 - t1,
+    }
 
 
 def _timed(cmd) -> float:
@@ -234,11 +271,15 @@ def main() -> None:
         f"{ratio['hand_ns']:.2f} | {ratio['time_ratio']:.3f} |",
     ]
     if "ir_ratio" in ratio:
-        rows.append(f"| PitchPI step, instructions per step (callgrind) | {ratio['generated_ir']:.1f} | "
-                    f"{ratio['hand_ir']:.1f} | {ratio['ir_ratio']:.3f} |")
+        rows.append(
+            f"| PitchPI step, instructions per step (callgrind) | {ratio['generated_ir']:.1f} | "
+            f"{ratio['hand_ir']:.1f} | {ratio['ir_ratio']:.3f} |"
+        )
     if "generated_m4_bytes" in ratio:
-        rows.append(f"| PitchPI step, Cortex-M4F code bytes (-O2) | {ratio['generated_m4_bytes']} | "
-                    f"{ratio['hand_m4_bytes']} | {ratio['generated_m4_bytes'] / ratio['hand_m4_bytes']:.3f} |")
+        rows.append(
+            f"| PitchPI step, Cortex-M4F code bytes (-O2) | {ratio['generated_m4_bytes']} | "
+            f"{ratio['hand_m4_bytes']} | {ratio['generated_m4_bytes'] / ratio['hand_m4_bytes']:.3f} |"
+        )
     rows += [
         "",
         "| step() called from Python | us per step |",

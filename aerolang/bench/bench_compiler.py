@@ -89,13 +89,19 @@ def one_megabyte_rows(tmp: Path, repeat: int = 3) -> list[str]:
         times, peaks = [], []
         for _ in range(repeat):
             start = time.perf_counter()
-            done = subprocess.run([sys.executable, "-c", _CHECK_WITH_PEAK, str(src)], check=True,
-                                  capture_output=True, text=True)
+            done = subprocess.run(
+                [sys.executable, "-c", _CHECK_WITH_PEAK, str(src)],
+                check=True,
+                capture_output=True,
+                text=True,
+            )
             times.append(time.perf_counter() - start)
             peaks.append(int(done.stdout.split()[-1]))
         lines = data.count(b"\n")
-        rows.append(f"| {shape} | {len(data):,} bytes, {lines:,} lines | {statistics.median(times):.2f} | "
-                    f"{max(peaks) // 1024} |")
+        rows.append(
+            f"| {shape} | {len(data):,} bytes, {lines:,} lines | {statistics.median(times):.2f} | "
+            f"{max(peaks) // 1024} |"
+        )
     return rows
 
 
@@ -110,27 +116,51 @@ def main() -> None:
             check = timed([sys.executable, "-m", "aerolang.cli", "check", str(src)])
             gcc = None
             out = tmp / f"c{n}"
-            build = subprocess.run([sys.executable, "-m", "aerolang.cli", str(src), "--target", "c", "-o", str(out)],
-                                   capture_output=True)
+            build = subprocess.run(
+                [sys.executable, "-m", "aerolang.cli", str(src), "--target", "c", "-o", str(out)],
+                capture_output=True,
+            )
             if build.returncode == 0 and shutil.which("gcc"):
                 # The program's own translation unit; the runtime's aero_math.c is a fixed library.
-                gcc = timed(["gcc", "-std=c99", "-O2", "-ffp-contract=off", "-c", str(out / f"{src.stem}.c"),
-                             f"-I{out}", "-o", str(out / "program.o")])
+                gcc = timed(
+                    [
+                        "gcc",
+                        "-std=c99",
+                        "-O2",
+                        "-ffp-contract=off",
+                        "-c",
+                        str(out / f"{src.stem}.c"),
+                        f"-I{out}",
+                        "-o",
+                        str(out / "program.o"),
+                    ]
+                )
             rows.append((label, lines, check, gcc))
         big = one_megabyte_rows(tmp)
-    table = ["| program | lines | aerolangc check [s] | gcc -O2 on the generated C [s] | ratio |",
-             "| --- | --- | --- | --- | --- |"]
+    table = [
+        "| program | lines | aerolangc check [s] | gcc -O2 on the generated C [s] | ratio |",
+        "| --- | --- | --- | --- | --- |",
+    ]
     for label, lines, check, gcc in rows:
         gcc_text = f"{gcc:.3f}" if gcc is not None else "C backend not available"
         ratio = f"{check / gcc:.2f}" if gcc else "-"
         table.append(f"| {label} | {lines} | {check:.3f} | {gcc_text} | {ratio} |")
-    table += ["", "1 MB programs of `aerolang.fuzz.frontend.big_inputs` (robustness target: under 5 s):", "",
-              "| program | size | aerolangc check [s] | peak memory [MB] |", "| --- | --- | --- | --- |", *big]
+    table += [
+        "",
+        "1 MB programs of `aerolang.fuzz.frontend.big_inputs` (robustness target: under 5 s):",
+        "",
+        "| program | size | aerolangc check [s] | peak memory [MB] |",
+        "| --- | --- | --- | --- |",
+        *big,
+    ]
     text = "\n".join(table)
     print(text)
     (ROOT / "docs" / "bench-compiler.md").write_text(
         "# Compiler benchmark (`make bench`, aerolang/bench/bench_compiler.py)\n\n"
-        "Whole-process wall time, median of 5 runs (3 for the 1 MB input), measured side by side in one run.\n\n" + text + "\n")
+        "Whole-process wall time, median of 5 runs (3 for the 1 MB input), measured side by side in one run.\n\n"
+        + text
+        + "\n"
+    )
 
 
 if __name__ == "__main__":

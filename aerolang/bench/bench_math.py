@@ -36,9 +36,15 @@ class Case:
 
 
 CASES = (
-    Case("sin", -math.pi, math.pi), Case("cos", -math.pi, math.pi), Case("tan", -1.5, 1.5),
-    Case("asin", -1.0, 1.0), Case("acos", -1.0, 1.0), Case("atan", -10.0, 10.0),
-    Case("atan2", -10.0, 10.0, binary=True), Case("exp", -20.0, 20.0), Case("log", 1e-3, 1e3),
+    Case("sin", -math.pi, math.pi),
+    Case("cos", -math.pi, math.pi),
+    Case("tan", -1.5, 1.5),
+    Case("asin", -1.0, 1.0),
+    Case("acos", -1.0, 1.0),
+    Case("atan", -10.0, 10.0),
+    Case("atan2", -10.0, 10.0, binary=True),
+    Case("exp", -20.0, 20.0),
+    Case("log", 1e-3, 1e3),
     Case("hypot", -10.0, 10.0, binary=True),
 )
 LARGE_SIN = Case("sin", -1e9, 1e9)  # Payne-Hanek territory for |x| > 1.6e6
@@ -121,17 +127,33 @@ int main(void)
 
 
 def _host_timings(tmp: Path) -> dict[str, float]:
-    lines = [f"    {'BINARY' if c.binary else 'UNARY'}({c.name}, {c.lo!r}, {c.hi!r});" for c in CASES]
+    lines = [
+        f"    {'BINARY' if c.binary else 'UNARY'}({c.name}, {c.lo!r}, {c.hi!r});" for c in CASES
+    ]
     src = tmp / "bench_host.c"
     src.write_text(HOST_BENCH_C.replace("%CASES%", "\n".join(lines)))
     exe = tmp / "bench_host"
-    subprocess.run(["gcc", "-std=c99", "-O2", "-ffp-contract=off", f"-I{RUNTIME}", str(src),
-                    str(RUNTIME / "aero_math.c"), "-lm", "-o", str(exe)], check=True)
+    subprocess.run(
+        [
+            "gcc",
+            "-std=c99",
+            "-O2",
+            "-ffp-contract=off",
+            f"-I{RUNTIME}",
+            str(src),
+            str(RUNTIME / "aero_math.c"),
+            "-lm",
+            "-o",
+            str(exe),
+        ],
+        check=True,
+    )
     out = subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout
     return {label: float(value) for label, value in (line.split() for line in out.splitlines())}
 
 
 # ---- Python mirror against math ----------------------------------------------------------------
+
 
 def _python_timings() -> dict[str, tuple[float, float]]:
     rng = random.Random(7)
@@ -229,13 +251,26 @@ def _arm_counts(tmp: Path, plugin: Path, cpu: str) -> dict[tuple[str, str, bool]
                 if (case is LARGE_SIN or impl == "base") and f32:
                     continue
                 expr64, expr32 = _arm_exprs(case, impl, f32)
-                defines = [f"-DBENCH_CALLS={CALLS}U", f"-DBENCH_LO=({case.lo!r})", f"-DBENCH_HI=({case.hi!r})",
-                           f"-DBENCH_EXPR64={expr64}", f"-DBENCH_EXPR32={expr32}"]
-                elf = cortexm.build_elf([RUNTIME / "aero_math.c", src], [RUNTIME], tmp / f"{cpu}_{label}_{impl}_{f32}",
-                                        cpu=cpu, extra_cflags=defines, name="bench")
+                defines = [
+                    f"-DBENCH_CALLS={CALLS}U",
+                    f"-DBENCH_LO=({case.lo!r})",
+                    f"-DBENCH_HI=({case.hi!r})",
+                    f"-DBENCH_EXPR64={expr64}",
+                    f"-DBENCH_EXPR32={expr32}",
+                ]
+                elf = cortexm.build_elf(
+                    [RUNTIME / "aero_math.c", src],
+                    [RUNTIME],
+                    tmp / f"{cpu}_{label}_{impl}_{f32}",
+                    cpu=cpu,
+                    extra_cflags=defines,
+                    name="bench",
+                )
                 run = cortexm.count_instructions(elf, plugin, timeout_s=120)
                 if run.returncode != 0:
-                    raise RuntimeError(f"{cpu} bench {label} {impl} exited {run.returncode}: {run.output}")
+                    raise RuntimeError(
+                        f"{cpu} bench {label} {impl} exited {run.returncode}: {run.output}"
+                    )
                 totals[(impl, f32)] = run.total
         for (impl, f32), total in totals.items():
             if impl != "base":
@@ -311,7 +346,9 @@ def stack_usage(tmp: Path, cpu: str) -> dict[str, int]:
     the stack under QEMU around calls on small, medium and Payne-Hanek-sized arguments."""
     src = tmp / "bench_stack.c"
     src.write_text(STACK_C)
-    elf = cortexm.build_elf([RUNTIME / "aero_math.c", src], [RUNTIME], tmp / f"stack_{cpu}", cpu=cpu, name="stack")
+    elf = cortexm.build_elf(
+        [RUNTIME / "aero_math.c", src], [RUNTIME], tmp / f"stack_{cpu}", cpu=cpu, name="stack"
+    )
     code, output = cortexm.run_qemu(elf, timeout_s=60)
     if code != 0:
         raise RuntimeError(f"stack probe on {cpu} exited {code}: {output}")
@@ -321,8 +358,22 @@ def stack_usage(tmp: Path, cpu: str) -> dict[str, int]:
 def _code_and_stack(tmp: Path, cpu: str) -> tuple[int, int, str]:
     """text bytes of aero_math.o and its deepest static frame (from -fstack-usage)."""
     obj = tmp / f"aero_math_{cpu}.o"
-    subprocess.run(["arm-none-eabi-gcc", *cortexm.TARGETS[cpu].arch_flags, "-std=c99", "-O2", "-ffp-contract=off",
-                    "-fstack-usage", f"-I{RUNTIME}", "-c", str(RUNTIME / "aero_math.c"), "-o", str(obj)], check=True)
+    subprocess.run(
+        [
+            "arm-none-eabi-gcc",
+            *cortexm.TARGETS[cpu].arch_flags,
+            "-std=c99",
+            "-O2",
+            "-ffp-contract=off",
+            "-fstack-usage",
+            f"-I{RUNTIME}",
+            "-c",
+            str(RUNTIME / "aero_math.c"),
+            "-o",
+            str(obj),
+        ],
+        check=True,
+    )
     (sizes,) = cortexm.size_report(obj)
     frames = []
     for line in obj.with_suffix(".su").read_text().splitlines():
@@ -334,6 +385,7 @@ def _code_and_stack(tmp: Path, cpu: str) -> tuple[int, int, str]:
 
 # ---- report ------------------------------------------------------------------------------------
 
+
 def main() -> None:
     with tempfile.TemporaryDirectory(prefix="aero-bench-math-") as tmp_name:
         tmp = Path(tmp_name)
@@ -344,22 +396,36 @@ def main() -> None:
         code = {cpu: _code_and_stack(tmp, cpu) for cpu in ("cortex-m4", "cortex-m3")}
         stack = {cpu: stack_usage(tmp, cpu) for cpu in ("cortex-m4", "cortex-m3")}
 
-    lines = ["# Benchmark: portable math against libm", "",
-             "Generated by `make bench` (`python -m aerolang.bench math`, aerolang/bench/bench_math.py). Host: best of 7",
-             "runs of 20 x 4096 calls, gcc -O2 -ffp-contract=off, glibc libm. Cortex-M: QEMU 7.2 instruction counts",
-             (f"per call (exact, {CALLS} calls minus a loop without the call; instructions, not cycles), "
-              "arm-none-eabi-gcc -O2, newlib libm."), "",
-             "| function | args | host aero ns | host glibc ns | aero f32 ns | glibc f32 ns | Python mirror ns | Python math ns |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    lines = [
+        "# Benchmark: portable math against libm",
+        "",
+        "Generated by `make bench` (`python -m aerolang.bench math`, aerolang/bench/bench_math.py). Host: best of 7",
+        "runs of 20 x 4096 calls, gcc -O2 -ffp-contract=off, glibc libm. Cortex-M: QEMU 7.2 instruction counts",
+        (
+            f"per call (exact, {CALLS} calls minus a loop without the call; instructions, not cycles), "
+            "arm-none-eabi-gcc -O2, newlib libm."
+        ),
+        "",
+        "| function | args | host aero ns | host glibc ns | aero f32 ns | glibc f32 ns | Python mirror ns | Python math ns |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
     for case in CASES:
         n = case.name
         rng = f"[{case.lo:g}, {case.hi:g}]" + ("^2" if case.binary else "")
-        lines.append(f"| {n} | {rng} | {host['aero_' + n]:.1f} | {host['libm_' + n]:.1f} | {host['aero_' + n + 'f']:.1f} | "
-                     f"{host['libm_' + n + 'f']:.1f} | {python[n][0]:.0f} | {python[n][1]:.0f} |")
-    lines.append(f"| sin | [-1e9, 1e9] | {host['aero_sin_large']:.1f} | {host['libm_sin_large']:.1f} | | | | |")
-    lines += ["", "Instructions per call on the targets (binary64 is software double on both):", "",
-              "| function | M4F aero | M4F newlib | M4F aero f32 | M4F newlib f32 | M3 aero | M3 newlib | M3 aero f32 | M3 newlib f32 |",
-              "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+        lines.append(
+            f"| {n} | {rng} | {host['aero_' + n]:.1f} | {host['libm_' + n]:.1f} | {host['aero_' + n + 'f']:.1f} | "
+            f"{host['libm_' + n + 'f']:.1f} | {python[n][0]:.0f} | {python[n][1]:.0f} |"
+        )
+    lines.append(
+        f"| sin | [-1e9, 1e9] | {host['aero_sin_large']:.1f} | {host['libm_sin_large']:.1f} | | | | |"
+    )
+    lines += [
+        "",
+        "Instructions per call on the targets (binary64 is software double on both):",
+        "",
+        "| function | M4F aero | M4F newlib | M4F aero f32 | M4F newlib f32 | M3 aero | M3 newlib | M3 aero f32 | M3 newlib f32 |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
     for label in [c.name for c in CASES] + ["sin_large"]:
         row = [label]
         for cpu in ("cortex-m4", "cortex-m3"):
@@ -368,10 +434,15 @@ def main() -> None:
                     value = arm[cpu].get((label, impl, f32))
                     row.append("" if value is None else f"{value:.0f}")
         lines.append("| " + " | ".join(row) + " |")
-    lines += ["", "| target | aero_math.o text bytes | deepest static frame | stack used per call, painted (sin cos tan asin acos atan exp log atan2 hypot) |",
-              "| --- | --- | --- | --- |"]
+    lines += [
+        "",
+        "| target | aero_math.o text bytes | deepest static frame | stack used per call, painted (sin cos tan asin acos atan exp log atan2 hypot) |",
+        "| --- | --- | --- | --- |",
+    ]
     for cpu, (text, frame, fn) in code.items():
-        used = " ".join(str(stack[cpu][c.name]) for c in sorted(CASES, key=lambda c: _STACK_ORDER.index(c.name)))
+        used = " ".join(
+            str(stack[cpu][c.name]) for c in sorted(CASES, key=lambda c: _STACK_ORDER.index(c.name))
+        )
         lines.append(f"| {cpu} | {text} | {frame} B ({fn}) | {used} B |")
     report = "\n".join(lines) + "\n"
     print(report)

@@ -48,17 +48,31 @@ class HandPitchPI:
 class HandAttitude:
     """examples/multirate.aero written by hand: two rate groups, 10 ms and 40 ms."""
 
-    __slots__ = ("K_ANGLE", "K_RATE", "TORQUE_MAX", "_tick", "angle", "angle_ref", "rate", "rate_ref", "ticks",
-                 "torque")
+    __slots__ = (
+        "K_ANGLE",
+        "K_RATE",
+        "TORQUE_MAX",
+        "_tick",
+        "angle",
+        "angle_ref",
+        "rate",
+        "rate_ref",
+        "ticks",
+        "torque",
+    )
 
-    def __init__(self, *, K_ANGLE: float = 4.0, K_RATE: float = 0.02, TORQUE_MAX: float = 0.5) -> None:
+    def __init__(
+        self, *, K_ANGLE: float = 4.0, K_RATE: float = 0.02, TORQUE_MAX: float = 0.5
+    ) -> None:
         self.K_ANGLE, self.K_RATE, self.TORQUE_MAX = K_ANGLE, K_RATE, TORQUE_MAX
         self.angle_ref = self.angle = self.rate = self.torque = self.rate_ref = 0.0
         self.ticks = 0
         self._tick = 0
 
     def step_inner(self) -> None:
-        self.torque = min(max(self.K_RATE * (self.rate_ref - self.rate), -self.TORQUE_MAX), self.TORQUE_MAX)
+        self.torque = min(
+            max(self.K_RATE * (self.rate_ref - self.rate), -self.TORQUE_MAX), self.TORQUE_MAX
+        )
         self.ticks = (self.ticks + 1) % 1000
 
     def step_outer(self) -> None:
@@ -102,7 +116,9 @@ def pint_pitch_class(ureg):
 
 def generated(source: str, out: Path, exact: bool):
     result = compile_source((REPO / source).read_bytes(), source, "py")
-    (path,) = emit_module(result.module, out / ("exact" if exact else "default") / Path(source).stem, exact=exact)
+    (path,) = emit_module(
+        result.module, out / ("exact" if exact else "default") / Path(source).stem, exact=exact
+    )
     spec = importlib.util.spec_from_file_location(f"bench_{path.stem}_{int(exact)}", path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
@@ -127,7 +143,10 @@ def compare(contenders: dict, steps: int, repeats: int) -> dict[str, float]:
 
 
 def _pitch(obj, ref, pitch):
-    obj.pitch_ref, obj.pitch = ref, pitch  # small error: the integrator runs, the output is not saturated
+    obj.pitch_ref, obj.pitch = (
+        ref,
+        pitch,
+    )  # small error: the integrator runs, the output is not saturated
     return obj
 
 
@@ -140,15 +159,33 @@ def main() -> None:
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp)
-        pitch, pitch_exact = generated("examples/pitch.aero", out, False), generated("examples/pitch.aero", out, True)
-        multi, multi_exact = (generated("examples/multirate.aero", out, False),
-                              generated("examples/multirate.aero", out, True))
-        figures = compare({"generated": _pitch(pitch.PitchPI(KP=2.5), 1e-3, 0.0),
-                           "hand": _pitch(HandPitchPI(KP=2.5), 1e-3, 0.0),
-                           "exact": _pitch(pitch_exact.PitchPI(KP=2.5), 1e-3, 0.0)}, STEPS, REPEATS)
+        pitch, pitch_exact = (
+            generated("examples/pitch.aero", out, False),
+            generated("examples/pitch.aero", out, True),
+        )
+        multi, multi_exact = (
+            generated("examples/multirate.aero", out, False),
+            generated("examples/multirate.aero", out, True),
+        )
+        figures = compare(
+            {
+                "generated": _pitch(pitch.PitchPI(KP=2.5), 1e-3, 0.0),
+                "hand": _pitch(HandPitchPI(KP=2.5), 1e-3, 0.0),
+                "exact": _pitch(pitch_exact.PitchPI(KP=2.5), 1e-3, 0.0),
+            },
+            STEPS,
+            REPEATS,
+        )
         rows.append(("examples/pitch.aero (1 loop)", figures))
-        figures = compare({"generated": _attitude(multi.Attitude()), "hand": _attitude(HandAttitude()),
-                           "exact": _attitude(multi_exact.Attitude())}, STEPS, REPEATS)
+        figures = compare(
+            {
+                "generated": _attitude(multi.Attitude()),
+                "hand": _attitude(HandAttitude()),
+                "exact": _attitude(multi_exact.Attitude()),
+            },
+            STEPS,
+            REPEATS,
+        )
         rows.append(("examples/multirate.aero (2 loops)", figures))
     pint_line = pint_figures(rows[0][1]["generated"])
     _report(rows, pint_line)
@@ -163,25 +200,33 @@ def pint_figures(generated_seconds: float) -> str:
     obj = pint_pitch_class(ureg)(KP=2.5)
     obj.pitch_ref, obj.pitch = 1e-3 * ureg.rad, 0.0 * ureg.rad
     seconds = compare({"pint": obj}, PINT_STEPS, 5)["pint"]
-    return (f"The same PI controller with Pint {pint.__version__} quantities: {seconds * 1e6:.1f} us per step, "
-            f"{seconds / generated_seconds:.0f} times the generated code ({generated_seconds * 1e6:.3f} us): "
-            "the cost of carrying units at run time, which AeroLang checks at compile time and erases.")
+    return (
+        f"The same PI controller with Pint {pint.__version__} quantities: {seconds * 1e6:.1f} us per step, "
+        f"{seconds / generated_seconds:.0f} times the generated code ({generated_seconds * 1e6:.3f} us): "
+        "the cost of carrying units at run time, which AeroLang checks at compile time and erases."
+    )
 
 
 def _report(rows, pint_line: str) -> None:
-    lines = ["| controller | generated [us/step] | hand-written [us/step] | ratio | target | met | --exact [us/step] |",
-             "| --- | --- | --- | --- | --- | --- | --- |"]
+    lines = [
+        "| controller | generated [us/step] | hand-written [us/step] | ratio | target | met | --exact [us/step] |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
     for name, f in rows:
         ratio = f["generated"] / f["hand"]
-        lines.append(f"| {name} | {f['generated'] * 1e6:.3f} | {f['hand'] * 1e6:.3f} | {ratio:.3f} | <= {TARGET} | "
-                     f"{'yes' if ratio <= TARGET else 'NO'} | {f['exact'] * 1e6:.3f} |")
+        lines.append(
+            f"| {name} | {f['generated'] * 1e6:.3f} | {f['hand'] * 1e6:.3f} | {ratio:.3f} | <= {TARGET} | "
+            f"{'yes' if ratio <= TARGET else 'NO'} | {f['exact'] * 1e6:.3f} |"
+        )
     table = "\n".join(lines)
     print(table)
     print(pint_line)
     stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
-    doc = (f"# Python backend benchmark (`make bench`, aerolang/bench/bench_python.py)\n\n"
-           f"Latest run: {stamp}, Python {sys.version.split()[0]}, median of {REPEATS} interleaved runs of "
-           f"{STEPS} steps in one process.\n\n{table}\n\n{pint_line}\n")
+    doc = (
+        f"# Python backend benchmark (`make bench`, aerolang/bench/bench_python.py)\n\n"
+        f"Latest run: {stamp}, Python {sys.version.split()[0]}, median of {REPEATS} interleaved runs of "
+        f"{STEPS} steps in one process.\n\n{table}\n\n{pint_line}\n"
+    )
     (REPO / "docs" / "bench-python.md").write_text(doc, encoding="utf-8")
 
 

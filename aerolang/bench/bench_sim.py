@@ -44,8 +44,14 @@ print(json.dumps({"wall": wall, "cpu": cpu, "simulated": scenario.simulation.dur
 
 def run_case(path: str, duration: float | None) -> dict:
     env = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
-    done = subprocess.run([sys.executable, "-c", _CHILD, str(REPO / path), str(duration)], cwd=REPO, env=env,
-                          capture_output=True, text=True, check=False)
+    done = subprocess.run(
+        [sys.executable, "-c", _CHILD, str(REPO / path), str(duration)],
+        cwd=REPO,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     if done.returncode != 0:
         return {"error": done.stderr.strip().splitlines()[-1] if done.stderr.strip() else "failed"}
     return json.loads(done.stdout.strip().splitlines()[-1])
@@ -59,9 +65,13 @@ def main() -> None:
             continue
         figures = run_case(path, duration)
         rows.append((name, figures, target))
-    lines = [("| case | steps | wall [s] | CPU [s] | x real time (CPU) | lattice solves / step (mean, max) "
-             "| unconverged steps | mean L/D | target | met (CPU) |"),
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    lines = [
+        (
+            "| case | steps | wall [s] | CPU [s] | x real time (CPU) | lattice solves / step (mean, max) "
+            "| unconverged steps | mean L/D | target | met (CPU) |"
+        ),
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
     for name, figures, target in rows:
         if figures is None or "error" in figures:
             why = target if figures is None else figures["error"]
@@ -69,10 +79,12 @@ def main() -> None:
             continue
         speed = figures["simulated"] / figures["cpu"]
         met = figures["cpu"] <= target * figures["simulated"]
-        lines.append(f"| {name} | {figures['steps']} | {figures['wall']:.2f} | {figures['cpu']:.2f} | {speed:.1f} | "
-                     f"{figures['mean_iterations']:.3f}, {figures['max_iterations']} | {figures['unconverged']} | "
-                     f"{figures['mean_ld']:.3f} | "
-                     f"<= {target * figures['simulated']:.1f} s | {'yes' if met else 'NO'} |")
+        lines.append(
+            f"| {name} | {figures['steps']} | {figures['wall']:.2f} | {figures['cpu']:.2f} | {speed:.1f} | "
+            f"{figures['mean_iterations']:.3f}, {figures['max_iterations']} | {figures['unconverged']} | "
+            f"{figures['mean_ld']:.3f} | "
+            f"<= {target * figures['simulated']:.1f} s | {'yes' if met else 'NO'} |"
+        )
     table = "\n".join(lines)
     print(table)
     stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
@@ -80,4 +92,5 @@ def main() -> None:
     (REPO / "docs" / "bench-sim.md").write_text(
         "# Simulator benchmark (`make bench`, aerolang/bench/bench_sim.py)\n\n"
         f"Latest run: {stamp}, one core (sched_setaffinity), single-threaded OpenBLAS, "
-        f"1-min load average at the end {load:.2f} on {os.cpu_count()} CPUs.\n\n{table}\n")
+        f"1-min load average at the end {load:.2f} on {os.cpu_count()} CPUs.\n\n{table}\n"
+    )

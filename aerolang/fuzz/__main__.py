@@ -35,10 +35,19 @@ def programs_phase(args) -> dict:
     c_every = max(1, args.programs // max(1, args.c_programs)) if args.c_programs else 0
     jobs = []
     for k, seed in enumerate(seeds):
-        engines = tuple(e for e in args.engines if not e.startswith("c-") or (c_every and k % c_every == 0))
+        engines = tuple(
+            e for e in args.engines if not e.startswith("c-") or (c_every and k % c_every == 0)
+        )
         jobs.append((seed, args.steps, engines, args.size))
-    figures = {"programs": 0, "rejected": 0, "mismatching": 0, "steps": args.steps, "engine_runs": {},
-               "skipped": set(), "findings": []}
+    figures = {
+        "programs": 0,
+        "rejected": 0,
+        "mismatching": 0,
+        "steps": args.steps,
+        "engine_runs": {},
+        "skipped": set(),
+        "findings": [],
+    }
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
         for seed, source, outcome in pool.map(_one_program, jobs, chunksize=4):
             figures["programs"] += 1
@@ -47,7 +56,9 @@ def programs_phase(args) -> dict:
                 figures["engine_runs"][e] = figures["engine_runs"].get(e, 0) + 1
             if not outcome.compiled:
                 figures["rejected"] += 1
-                figures["findings"].append(f"seed {seed}: generated program rejected: {outcome.rejected[:300]}")
+                figures["findings"].append(
+                    f"seed {seed}: generated program rejected: {outcome.rejected[:300]}"
+                )
                 print(f"REJECTED seed {seed}: {outcome.rejected[:300]}", flush=True)
                 continue
             if outcome.mismatches:
@@ -68,9 +79,13 @@ def _shrink_and_save(seed: int, source: str, engine: str, args) -> str:
     small = shrink(source, still_fails, max_attempts=args.shrink_attempts)
     outcome = run_program(small, seed, steps=args.steps, engines=(engine,))
     what = outcome.mismatches[0].describe() if outcome.mismatches else "mismatch"
-    path = save_regression(small, Path(args.save), f"fz{seed}_{engine.replace('-', '')}",
-                           f"xfail: {what}\nfound by `python -m aerolang.fuzz`, seed {seed}, shrunk from "
-                           f"{len(source.splitlines())} to {len(small.splitlines())} lines")
+    path = save_regression(
+        small,
+        Path(args.save),
+        f"fz{seed}_{engine.replace('-', '')}",
+        f"xfail: {what}\nfound by `python -m aerolang.fuzz`, seed {seed}, shrunk from "
+        f"{len(source.splitlines())} to {len(small.splitlines())} lines",
+    )
     return str(path)
 
 
@@ -107,19 +122,29 @@ def frontend_phase(args) -> dict:
         inputs["1 MB of comments"] = b"MODULE t\n" + (b"#" * 99 + b"\n") * 10500
         for label, data in inputs.items():
             verdict = checker.check(data)
-            big[label] = {"exit": verdict.exit_code, "seconds": round(verdict.seconds, 2),
-                          "problem": verdict.problem(5.0)}
+            big[label] = {
+                "exit": verdict.exit_code,
+                "seconds": round(verdict.seconds, 2),
+                "problem": verdict.problem(5.0),
+            }
     finally:
         checker.close()
     for data, problem in problems[:20]:
         print(f"FRONTEND {problem[:200]} on {data[:120]!r}", flush=True)
-    return {"inputs": n, "problems": len(problems), "examples": [f"{p[:200]} on {d[:120]!r}" for d, p in problems[:20]],
-            "big_inputs": big}
+    return {
+        "inputs": n,
+        "problems": len(problems),
+        "examples": [f"{p[:200]} on {d[:120]!r}" for d, p in problems[:20]],
+        "big_inputs": big,
+    }
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m aerolang.fuzz", description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(
+        prog="python -m aerolang.fuzz",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("--long", action="store_true", help="a long campaign (make fuzz)")
     p.add_argument("--seed", type=int, default=0, help="first seed")
     p.add_argument("--programs", type=int, help="random programs to run differentially")
@@ -131,11 +156,18 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--engines", nargs="+", default=list(ENGINES), choices=ENGINES)
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--shrink-attempts", type=int, default=400)
-    p.add_argument("--save", default="build/fuzz-findings", help="directory for shrunk mismatching programs")
+    p.add_argument(
+        "--save", default="build/fuzz-findings", help="directory for shrunk mismatching programs"
+    )
     p.add_argument("--report", help="write the figures as JSON here")
     args = p.parse_args(argv)
-    defaults = {"programs": (600, 150), "c_programs": (100, 15), "steps": (100, 40),
-                "mutation_programs": (200, 40), "inputs": (10000, 1500)}
+    defaults = {
+        "programs": (600, 150),
+        "c_programs": (100, 15),
+        "steps": (100, 40),
+        "mutation_programs": (200, 40),
+        "inputs": (10000, 1500),
+    }
     for name, (long_value, short_value) in defaults.items():
         if getattr(args, name) is None:
             setattr(args, name, long_value if args.long else short_value)
@@ -146,11 +178,15 @@ def main(argv: list[str] | None = None) -> int:
     report["frontend"] = frontend_phase(args)
     report["seconds"] = round(time.time() - start)
     d, m, f = report["differential"], report["mutation"], report["frontend"]
-    print(f"\nprograms: {d['programs']} generated, {d['rejected']} rejected by the compiler, {d['mismatching']} "
-          f"mismatching; engine runs {d['engine_runs']}; {d['steps']} steps each")
+    print(
+        f"\nprograms: {d['programs']} generated, {d['rejected']} rejected by the compiler, {d['mismatching']} "
+        f"mismatching; engine runs {d['engine_runs']}; {d['steps']} steps each"
+    )
     if d["skipped"]:
         print(f"skipped engines: {d['skipped']}")
-    print(f"mutation: {m['mutants']} mutants of {m['programs']} programs, {m['wrong']} wrong diagnostics; {m['by_kind']}")
+    print(
+        f"mutation: {m['mutants']} mutants of {m['programs']} programs, {m['wrong']} wrong diagnostics; {m['by_kind']}"
+    )
     print(f"front end: {f['inputs']} inputs, {f['problems']} problems; 1 MB: {f['big_inputs']}")
     print(f"{report['seconds']} s")
     if args.report:

@@ -40,8 +40,10 @@ class Mismatch:
     actual: object
 
     def describe(self) -> str:
-        return (f"{self.engine}: {self.instance}.{self.field} after step {self.step}: "
-                f"interpreter {self.expected!r}, {self.engine} {self.actual!r}")
+        return (
+            f"{self.engine}: {self.instance}.{self.field} after step {self.step}: "
+            f"interpreter {self.expected!r}, {self.engine} {self.actual!r}"
+        )
 
 
 @dataclass(frozen=True, slots=True)
@@ -91,7 +93,11 @@ def random_value(rng: random.Random, t):
         return rng.random() < 0.5
     if isinstance(t, Int):
         return rng.choice(SPECIAL_INTS) if rng.random() < 0.1 else rng.randint(-200, 200)
-    x = rng.choice(SPECIAL_FLOATS) if rng.random() < 0.04 else rng.uniform(-1, 1) * 10.0 ** rng.randint(-3, 3)
+    x = (
+        rng.choice(SPECIAL_FLOATS)
+        if rng.random() < 0.04
+        else rng.uniform(-1, 1) * 10.0 ** rng.randint(-3, 3)
+    )
     return to_binary32(x) if t.bits == 32 else x
 
 
@@ -108,7 +114,9 @@ def same_value(t, a, b) -> bool:
     return isinstance(b, int) and a == b
 
 
-def snapshot_fields(comp: nodes.Component, components: dict[str, nodes.Component], read, prefix: tuple = ()):
+def snapshot_fields(
+    comp: nodes.Component, components: dict[str, nodes.Component], read, prefix: tuple = ()
+):
     """(path, type, value) for every field of an instance and its sub-instances; `read(path)`
     reads one attribute path such as ("sub3", "o_5")."""
     for f in comp.fields:
@@ -116,11 +124,17 @@ def snapshot_fields(comp: nodes.Component, components: dict[str, nodes.Component
         if isinstance(f.type, Pool):
             values = list(value)
             for k in range(f.type.size):
-                yield f"{'.'.join((*prefix, f.name))}[{k}]", f.type.element, values[k] if k < len(values) else None
+                yield (
+                    f"{'.'.join((*prefix, f.name))}[{k}]",
+                    f.type.element,
+                    values[k] if k < len(values) else None,
+                )
         else:
             yield ".".join((*prefix, f.name)), f.type, value
     for inst in comp.instances:
-        yield from snapshot_fields(components[inst.component], components, read, (*prefix, inst.name))
+        yield from snapshot_fields(
+            components[inst.component], components, read, (*prefix, inst.name)
+        )
 
 
 # --- engines ----------------------------------------------------------------------------------
@@ -226,7 +240,9 @@ def c_engine(module: nodes.Module, opt: str, cache_dir: Path) -> ObjectEngine:
         raise Unavailable(f"C loader not installed ({err})") from None
     with _quiet_stderr():  # gcc's warnings about generated code are the C backend's to judge
         loaded = load_module(module, opt, cache_dir)
-    return _with_components(ObjectEngine(f"c{opt}", loaded, ModuleEmitter(module, exact=True)), module)
+    return _with_components(
+        ObjectEngine(f"c{opt}", loaded, ModuleEmitter(module, exact=True)), module
+    )
 
 
 @contextmanager
@@ -257,22 +273,34 @@ class Subject:
 
 
 def subjects(module: nodes.Module) -> list[Subject]:
-    found = [Subject(i.name, next(c for c in module.components if c.name == i.component), i.name)
-             for i in module.instances]
+    found = [
+        Subject(i.name, next(c for c in module.components if c.name == i.component), i.name)
+        for i in module.instances
+    ]
     for comp in module.components:
         if comp.loops and all(f.init is not None for f in comp.fields if f.kind == "PARAM"):
             found.append(Subject(f"{comp.name}()", comp, None))
     return [s for s in found if s.component.loops]
 
 
-def run_program(source: str, seed: int, steps: int = 40, engines=ENGINES, workdir: Path | None = None,
-                path: str = "fuzz.aero", time_limit: float = 120.0) -> Outcome:
+def run_program(
+    source: str,
+    seed: int,
+    steps: int = 40,
+    engines=ENGINES,
+    workdir: Path | None = None,
+    path: str = "fuzz.aero",
+    time_limit: float = 120.0,
+) -> Outcome:
     """Compile `source`, run it in every engine with the same inputs, compare after every step."""
     data = source.encode()
     checked = compile_source(data, path, "c")
     if not checked.ok:
-        errors = [f"{d.span.line}:{d.span.col} {d.code} {d.message}" for d in checked.diagnostics.sorted()
-                  if d.severity == "error"]
+        errors = [
+            f"{d.span.line}:{d.span.col} {d.code} {d.message}"
+            for d in checked.diagnostics.sorted()
+            if d.severity == "error"
+        ]
         return Outcome(False, "\n".join(errors), (), (), (), 0)
     module = checked.module
     with tempfile.TemporaryDirectory(prefix="aerofuzz-") as tmp:
@@ -283,21 +311,35 @@ def run_program(source: str, seed: int, steps: int = 40, engines=ENGINES, workdi
                 if name == "py":
                     others.append(python_engine(module, work))
                 else:
-                    others.append(c_engine(module, name[1:] if name.startswith("c-") else "-O2", work / "c-cache"))
+                    others.append(
+                        c_engine(
+                            module, name[1:] if name.startswith("c-") else "-O2", work / "c-cache"
+                        )
+                    )
             except Unavailable as why:
                 skipped.append(f"{name}: {why}")
-            except Exception as err:  # noqa: BLE001 - generating or building the code failed: a finding
-                failures.append(Mismatch(name, "*", -1, "<build>", "generated code", f"{type(err).__name__}: {err}"))
+            except Exception as err:
+                failures.append(
+                    Mismatch(
+                        name, "*", -1, "<build>", "generated code", f"{type(err).__name__}: {err}"
+                    )
+                )
         try:
             with _time_limit(time_limit):
-                mismatches = failures + _compare(module, seed, steps, InterpreterEngine(module), others)
+                mismatches = failures + _compare(
+                    module, seed, steps, InterpreterEngine(module), others
+                )
         except StepTimeout as err:  # outside any one engine's step (a snapshot, a constructor)
-            mismatches = failures + [Mismatch("?", "*", -1, "<timeout>", f"under {time_limit:.0f} s", str(err))]
+            mismatches = failures + [
+                Mismatch("?", "*", -1, "<timeout>", f"under {time_limit:.0f} s", str(err))
+            ]
     engines_run = tuple(e.name for e in others) + tuple(m.engine for m in failures)
     return Outcome(True, "", engines_run, tuple(skipped), tuple(mismatches), steps)
 
 
-def _compare(module: nodes.Module, seed: int, steps: int, ref: InterpreterEngine, others: list[Engine]) -> list[Mismatch]:
+def _compare(
+    module: nodes.Module, seed: int, steps: int, ref: InterpreterEngine, others: list[Engine]
+) -> list[Mismatch]:
     components = {c.name: c for c in module.components}
     mismatches: list[Mismatch] = []
     for subject in subjects(module):
@@ -306,10 +348,17 @@ def _compare(module: nodes.Module, seed: int, steps: int, ref: InterpreterEngine
         failed: set[str] = set()
         for engine in [ref, *others]:
             try:
-                objs[engine.name] = (engine.module_instance(subject.module_instance) if subject.module_instance
-                                     else engine.new(subject.component.name))
-            except Exception as err:  # noqa: BLE001 - a backend crash is a finding, reported as one
-                mismatches.append(Mismatch(engine.name, subject.label, -1, "<construct>", "an instance", repr(err)))
+                objs[engine.name] = (
+                    engine.module_instance(subject.module_instance)
+                    if subject.module_instance
+                    else engine.new(subject.component.name)
+                )
+            except Exception as err:
+                mismatches.append(
+                    Mismatch(
+                        engine.name, subject.label, -1, "<construct>", "an instance", repr(err)
+                    )
+                )
                 failed.add(engine.name)
         inputs = [f for f in subject.component.fields if f.kind == "INPUT"]
         for k in range(steps if ref.name not in failed else 0):
@@ -325,33 +374,59 @@ def _compare(module: nodes.Module, seed: int, steps: int, ref: InterpreterEngine
                     engine.step(obj)
                 except (InterpreterError, IndexError) as err:
                     errors[engine.name] = type(err).__name__
-                except Exception as err:  # noqa: BLE001
-                    mismatches.append(Mismatch(engine.name, subject.label, k, "<step>", "no exception", repr(err)))
+                except Exception as err:
+                    mismatches.append(
+                        Mismatch(engine.name, subject.label, k, "<step>", "no exception", repr(err))
+                    )
                     failed.add(engine.name)
             if ref.name in failed:
                 break  # nothing to compare against; the interpreter's failure is the finding
             if errors:
                 for engine in others:
-                    if engine.name not in failed and (engine.name in errors) != ("interpreter" in errors):
-                        mismatches.append(Mismatch(engine.name, subject.label, k, "<pool index error>",
-                                                   "interpreter" in errors, engine.name in errors))
+                    if engine.name not in failed and (engine.name in errors) != (
+                        "interpreter" in errors
+                    ):
+                        mismatches.append(
+                            Mismatch(
+                                engine.name,
+                                subject.label,
+                                k,
+                                "<pool index error>",
+                                "interpreter" in errors,
+                                engine.name in errors,
+                            )
+                        )
                 break  # after a run-time error the engines may legitimately differ
-            ref_fields = list(snapshot_fields(subject.component, components,
-                                              lambda p: ref.read(objs["interpreter"], p)))
+            ref_fields = list(
+                snapshot_fields(
+                    subject.component,
+                    components,
+                    lambda p, objs=objs: ref.read(objs["interpreter"], p),
+                )
+            )
             for engine in others:
                 if engine.name in failed:
                     continue
                 try:
-                    actual = list(snapshot_fields(subject.component, components,
-                                                  lambda p, e=engine: e.read(objs[e.name], p)))
-                except Exception as err:  # noqa: BLE001
-                    mismatches.append(Mismatch(engine.name, subject.label, k, "<read>", "fields", repr(err)))
+                    actual = list(
+                        snapshot_fields(
+                            subject.component,
+                            components,
+                            lambda p, e=engine, objs=objs: e.read(objs[e.name], p),
+                        )
+                    )
+                except Exception as err:
+                    mismatches.append(
+                        Mismatch(engine.name, subject.label, k, "<read>", "fields", repr(err))
+                    )
                     failed.add(engine.name)
                     continue
                 for (path, t, want), (_, _, got) in zip(ref_fields, actual):
                     if not same_value(t, want, got):
                         mismatches.append(Mismatch(engine.name, subject.label, k, path, want, got))
-                        failed.add(engine.name)  # the first difference is the finding; the rest follow from it
+                        failed.add(
+                            engine.name
+                        )  # the first difference is the finding; the rest follow from it
                         break
             if len(failed) == len(others) and others:
                 break

@@ -21,15 +21,127 @@ from pathlib import Path
 MEMORY_LIMIT = 2 * 1024**3  # bytes of address space for the worker
 CODED = re.compile(r"error\[E\d{4}\]")
 
-KEYWORDS = ("MODULE", "UNIT", "CONST", "COMPONENT", "INSTANCE", "PARAM", "INPUT", "OUTPUT", "STATE", "PROC",
-            "LOOP", "PERIOD", "LET", "IF", "ELIF", "ELSE", "FOR", "IN", "WHILE", "RETURN", "END", "TO", "AND",
-            "OR", "NOT", "TRUE", "FALSE", "F32", "F64", "I32", "BOOL", "POOL", "LIST", "REQUIRE", "ENSURE",
-            "INVARIANT", "ASSERT", "@EMBEDDED", "@FOO")
-PUNCTUATION = ("(", ")", "[", "]", "<", ">", ",", ":", "=", "==", "!=", "<=", ">=", "+", "-", "*", "/", "%",
-               "^", ".", "..", "->", "@", "#", "\n", "\r\n", "  ", "\t", "\\\n", "\x00", "\ufeff", "\x0c")
-ATOMS = ("x", "y", "m", "s", "kg", "N", "rad", "deg", "km", "ms", "µs", "Ω", "ohm", "degC", "°C", "kt", "ft",
-         "sin", "clamp", "len", "sqrt", "abs", "atan2", "u", "v", "sub", "Main", "_", "é", "名", "\U0001f680",
-         "0", "1", "0.5", "1e-3", "2.5E+2", "10", "2147483647", "2147483648", "1.", ".5", "1e", "0x1F", "00")
+KEYWORDS = (
+    "MODULE",
+    "UNIT",
+    "CONST",
+    "COMPONENT",
+    "INSTANCE",
+    "PARAM",
+    "INPUT",
+    "OUTPUT",
+    "STATE",
+    "PROC",
+    "LOOP",
+    "PERIOD",
+    "LET",
+    "IF",
+    "ELIF",
+    "ELSE",
+    "FOR",
+    "IN",
+    "WHILE",
+    "RETURN",
+    "END",
+    "TO",
+    "AND",
+    "OR",
+    "NOT",
+    "TRUE",
+    "FALSE",
+    "F32",
+    "F64",
+    "I32",
+    "BOOL",
+    "POOL",
+    "LIST",
+    "REQUIRE",
+    "ENSURE",
+    "INVARIANT",
+    "ASSERT",
+    "@EMBEDDED",
+    "@FOO",
+)
+PUNCTUATION = (
+    "(",
+    ")",
+    "[",
+    "]",
+    "<",
+    ">",
+    ",",
+    ":",
+    "=",
+    "==",
+    "!=",
+    "<=",
+    ">=",
+    "+",
+    "-",
+    "*",
+    "/",
+    "%",
+    "^",
+    ".",
+    "..",
+    "->",
+    "@",
+    "#",
+    "\n",
+    "\r\n",
+    "  ",
+    "\t",
+    "\\\n",
+    "\x00",
+    "\ufeff",
+    "\x0c",
+)
+ATOMS = (
+    "x",
+    "y",
+    "m",
+    "s",
+    "kg",
+    "N",
+    "rad",
+    "deg",
+    "km",
+    "ms",
+    "µs",
+    "Ω",
+    "ohm",
+    "degC",
+    "°C",
+    "kt",
+    "ft",
+    "sin",
+    "clamp",
+    "len",
+    "sqrt",
+    "abs",
+    "atan2",
+    "u",
+    "v",
+    "sub",
+    "Main",
+    "_",
+    "é",
+    "名",
+    "\U0001f680",
+    "0",
+    "1",
+    "0.5",
+    "1e-3",
+    "2.5E+2",
+    "10",
+    "2147483647",
+    "2147483648",
+    "1.",
+    ".5",
+    "1e",
+    "0x1F",
+    "00",
+)
 
 
 @dataclass(frozen=True, slots=True)
@@ -69,7 +181,7 @@ def check_in_process(data: bytes, workdir: Path) -> tuple[int, str]:
             code = main(["check", str(path)])
         except SystemExit as exit_:  # argparse: bad command-line use
             code = exit_.code if isinstance(exit_.code, int) else 2
-        except BaseException as err:  # noqa: BLE001 - anything escaping main() is the finding
+        except BaseException as err:
             return 99, f"escaped main(): {type(err).__name__}: {err}"
     return code, out.getvalue()
 
@@ -138,7 +250,7 @@ def mutate(rng: random.Random, data: bytes, rounds: int = 3) -> bytes:
         op = rng.randrange(8)
         at = rng.randrange(len(buf) + 1)
         if op == 0 and buf:  # delete a range
-            del buf[at:at + rng.randint(1, 20)]
+            del buf[at : at + rng.randint(1, 20)]
         elif op == 1:  # insert a token
             buf[at:at] = rng.choice(tokens)
         elif op == 2 and buf:  # flip a byte
@@ -187,11 +299,18 @@ def big_inputs(size: int = 1 << 20) -> dict[str, bytes]:
             "@EMBEDDED\nMODULE q\nCOMPONENT C\n  INPUT x: F32@m\n  STATE p: POOL<F32@m, 64>\n  STATE k: I32 = 0\n"
             "  OUTPUT y: F32@m = 0\n  LOOP l PERIOD 10[ms]\n",
             "    FOR i IN 0..64\n      p[i] = p[(i + 1) % 64] * 0.5 + x\n    END\n"
-            "    k = (k + 1) % 64\n    y = p[k] + p[clamp(k - 1, 0, 63)]\n", "  END\nEND\n", size),
+            "    k = (k + 1) % 64\n    y = p[k] + p[clamp(k - 1, 0, 63)]\n",
+            "  END\nEND\n",
+            size,
+        ),
         "generic calls": _filled(
             "MODULE g\nCOMPONENT C\n  INPUT x: F32@m\n  OUTPUT y: F32@m = 0\n"
             "  PROC sat<u>(v: F32@u, lim: F32@u) -> F32@u\n    RETURN clamp(v, -lim, lim)\n  END\n"
-            "  LOOP l PERIOD 10[ms]\n", "    y = sat(x + y, 2.0[m]) + sat(y, 1.0[m])\n", "  END\nEND\n", size),
+            "  LOOP l PERIOD 10[ms]\n",
+            "    y = sat(x + y, 2.0[m]) + sat(y, 1.0[m])\n",
+            "  END\nEND\n",
+            size,
+        ),
     }
 
 
@@ -199,9 +318,14 @@ def big_input(size: int = 1 << 20) -> bytes:
     """A syntactically valid program of about `size` bytes: many components of many statements."""
     unit = (
         "COMPONENT C{k}\n  INPUT x: F32@m\n  OUTPUT y: F32@m = 0\n  STATE acc: F64@m*s = 0\n"
-        "  LOOP l PERIOD 10[ms]\n" + "".join(
+        "  LOOP l PERIOD 10[ms]\n"
+        + "".join(
             f"    y = clamp(x * {j}.5 + y - 1.5[m], -100.0[m], 100.0[m])\n"
-            f"    acc = acc + F64(y) * (PERIOD TO s)\n" for j in range(20)) + "  END\nEND\n")
+            f"    acc = acc + F64(y) * (PERIOD TO s)\n"
+            for j in range(20)
+        )
+        + "  END\nEND\n"
+    )
     parts = ["MODULE big\n"]
     k = 0
     total = len(parts[0])
@@ -213,7 +337,9 @@ def big_input(size: int = 1 << 20) -> bytes:
     return "".join(parts).encode()
 
 
-def campaign(n: int, seed: int, checker: Checker, root: Path | None = None) -> tuple[int, list[tuple[bytes, str]]]:
+def campaign(
+    n: int, seed: int, checker: Checker, root: Path | None = None
+) -> tuple[int, list[tuple[bytes, str]]]:
     """Run n inputs (a third random bytes, a third token soup, a third mutated programs)."""
     rng = random.Random(seed)
     base = corpus(root)

@@ -88,14 +88,36 @@ class CompInfo:
     embedded: bool = False
 
 
-LITERALS = ("0.5", "1.5", "2.0", "0.25", "3.0", "10.0", "0.1", "100.0", "1e-3", "7.25", "2.5E+2", "0.75", "1.0")
+LITERALS = (
+    "0.5",
+    "1.5",
+    "2.0",
+    "0.25",
+    "3.0",
+    "10.0",
+    "0.1",
+    "100.0",
+    "1e-3",
+    "7.25",
+    "2.5E+2",
+    "0.75",
+    "1.0",
+)
 INT_LITERALS = ("0", "1", "2", "3", "7", "10", "100", "1000", "65536", "2147483647")
-PERIOD_BASES = (Fraction(1, 100), Fraction(1, 200), Fraction(1, 400), Fraction(1, 50), Fraction(3, 1000))
+PERIOD_BASES = (
+    Fraction(1, 100),
+    Fraction(1, 200),
+    Fraction(1, 400),
+    Fraction(1, 50),
+    Fraction(3, 1000),
+)
 GENERIC_TEMPLATES = ("sat", "lerp", "scale", "square", "norm", "root")
 
 
 class ProgramGenerator:
-    def __init__(self, seed: int, embedded: bool | None = None, size: int = 1, mutations: bool = False):
+    def __init__(
+        self, seed: int, embedded: bool | None = None, size: int = 1, mutations: bool = False
+    ):
         self.rng = random.Random(seed)
         self.seed = seed
         self.embedded = self.rng.random() < 0.5 if embedded is None else embedded
@@ -107,7 +129,9 @@ class ProgramGenerator:
         self.consts: list[Var] = []
         self.const_names: set[str] = set()
         self.meanings: dict[GUnit, Meaning] = {}
-        self.mutations: list[Mutation] | None = [] if mutations else None  # atoms are only added before the first lookup
+        self.mutations: list[Mutation] | None = (
+            [] if mutations else None
+        )  # atoms are only added before the first lookup
 
     # --- helpers ------------------------------------------------------------------------------
     def fresh(self, prefix: str) -> str:
@@ -132,7 +156,11 @@ class ProgramGenerator:
         return self.rng.choice(self.palette)
 
     def float_ty(self, unit: GUnit | None = None, bits: int | None = None) -> Ty:
-        return Ty("F", bits or self.rng.choice((32, 32, 64)), self.palette_unit() if unit is None else unit)
+        return Ty(
+            "F",
+            bits or self.rng.choice((32, 32, 64)),
+            self.palette_unit() if unit is None else unit,
+        )
 
     def scalar_ty(self) -> Ty:
         r = self.rng.random()
@@ -189,7 +217,11 @@ class ProgramGenerator:
 
     def instance_args(self, comp: CompInfo) -> list[str]:
         """Every PARAM without a default, and some with one."""
-        return [f"{p.name} = {self.literal(p.ty).text}" for p in comp.params if not p.has_default or self.chance(0.5)]
+        return [
+            f"{p.name} = {self.literal(p.ty).text}"
+            for p in comp.params
+            if not p.has_default or self.chance(0.5)
+        ]
 
     def unit_declarations(self) -> None:
         if self.chance(0.5):
@@ -205,10 +237,31 @@ class ProgramGenerator:
 
     def make_palette(self) -> list[GUnit]:
         g = GUnit.of
-        base = [ONE, g(("m", 1)), g(("s", 1)), g(("m", 1), ("s", -1)), g(("m", 1), ("s", -2)), g(("rad", 1)),
-                g(("rad", 1), ("s", -1)), g(("kg", 1)), g(("N", 1)), g(("N", 1), ("m", 1)), g(("km", 1)),
-                g(("ft", 1)), g(("deg", 1)), g(("deg", 1), ("s", -1)), g(("kt", 1)), g(("Hz", 1)), g(("J", 1)),
-                g(("ms", 1)), g(("Pa", 1)), g(("m", 2)), g(("m", Fraction(1, 2))), g(("W", 1)), g(("rpm", 1))]
+        base = [
+            ONE,
+            g(("m", 1)),
+            g(("s", 1)),
+            g(("m", 1), ("s", -1)),
+            g(("m", 1), ("s", -2)),
+            g(("rad", 1)),
+            g(("rad", 1), ("s", -1)),
+            g(("kg", 1)),
+            g(("N", 1)),
+            g(("N", 1), ("m", 1)),
+            g(("km", 1)),
+            g(("ft", 1)),
+            g(("deg", 1)),
+            g(("deg", 1), ("s", -1)),
+            g(("kt", 1)),
+            g(("Hz", 1)),
+            g(("J", 1)),
+            g(("ms", 1)),
+            g(("Pa", 1)),
+            g(("m", 2)),
+            g(("m", Fraction(1, 2))),
+            g(("W", 1)),
+            g(("rpm", 1)),
+        ]
         base += [g((a, 1)) for a in ("Nm", "mil", "fps") if a in self.atoms]
         return self.rng.sample(base, k=min(len(base), 7)) + [ONE]
 
@@ -229,8 +282,12 @@ class ProgramGenerator:
         if info.embedded and not self.embedded:
             out.append("@EMBEDDED")
         out.append(f"COMPONENT {name}")
-        for kind, bucket, n in (("PARAM", info.params, rng.randint(0, 3)), ("INPUT", info.inputs, rng.randint(1, 4)),
-                                ("OUTPUT", info.outputs, rng.randint(1, 4)), ("STATE", info.states, rng.randint(0, 4))):
+        for kind, bucket, n in (
+            ("PARAM", info.params, rng.randint(0, 3)),
+            ("INPUT", info.inputs, rng.randint(1, 4)),
+            ("OUTPUT", info.outputs, rng.randint(1, 4)),
+            ("STATE", info.states, rng.randint(0, 4)),
+        ):
             for _ in range(n):
                 ty = self.scalar_ty()
                 v = Var(self.fresh(kind[0].lower() + "_"), ty, kind in ("OUTPUT", "STATE"))
@@ -243,7 +300,11 @@ class ProgramGenerator:
                     v.has_default = False
                     out.append(f"  {kind} {v.name}: {ty.spell()}")
         for _ in range(rng.randint(0, 2)):
-            pool = PoolVar(self.fresh("buf"), self.float_ty() if self.chance(0.8) else I32, rng.choice((2, 3, 4, 8)))
+            pool = PoolVar(
+                self.fresh("buf"),
+                self.float_ty() if self.chance(0.8) else I32,
+                rng.choice((2, 3, 4, 8)),
+            )
             info.pools.append(pool)
             init = f" = {self.literal(pool.elem).text}" if self.chance(0.5) else ""
             out.append(f"  STATE {pool.name}: POOL<{pool.elem.spell()}, {pool.size}>{init}")
@@ -271,36 +332,63 @@ class ProgramGenerator:
     def generic_proc(self, info: CompInfo, template: str, bits: int) -> None:
         f = f"F{bits}"
         name = self.fresh(f"g{template}_")
-        head, body, params, result = {
-            "sat": (f"<u>(x: {f}@u, lim: {f}@u) -> {f}@u", ["RETURN clamp(x, -lim, lim)"], ["x", "lim"], "u"),
-            "lerp": (f"<u>(a: {f}@u, b: {f}@u, t: {f}) -> {f}@u", ["RETURN a + (b - a) * t"], ["a", "b", "t"], "u"),
-            "scale": (f"<u, v>(x: {f}@u, k: {f}@v/u) -> {f}@v", ["LET y = x * k", "RETURN y"], ["x", "k"], "v"),
+        head, body, params, _result = {
+            "sat": (
+                f"<u>(x: {f}@u, lim: {f}@u) -> {f}@u",
+                ["RETURN clamp(x, -lim, lim)"],
+                ["x", "lim"],
+                "u",
+            ),
+            "lerp": (
+                f"<u>(a: {f}@u, b: {f}@u, t: {f}) -> {f}@u",
+                ["RETURN a + (b - a) * t"],
+                ["a", "b", "t"],
+                "u",
+            ),
+            "scale": (
+                f"<u, v>(x: {f}@u, k: {f}@v/u) -> {f}@v",
+                ["LET y = x * k", "RETURN y"],
+                ["x", "k"],
+                "v",
+            ),
             "square": (f"<u>(x: {f}@u) -> {f}@u^2", ["RETURN x * x"], ["x"], "u^2"),
-            "norm": (f"<u>(a: {f}@u, b: {f}@u) -> {f}@u", ["IF a > b", "  RETURN hypot(a, b)", "END",
-                                                           "RETURN hypot(b, a) + (a - a)"], ["a", "b"], "u"),
+            "norm": (
+                f"<u>(a: {f}@u, b: {f}@u) -> {f}@u",
+                ["IF a > b", "  RETURN hypot(a, b)", "END", "RETURN hypot(b, a) + (a - a)"],
+                ["a", "b"],
+                "u",
+            ),
             "root": (f"<u>(x: {f}@u^2) -> {f}@u", ["RETURN sqrt(abs(x))"], ["x"], "u"),
         }[template]
         self.lines.append(f"  PROC {name}{head}")
         self.lines += [f"    {line}" for line in body]
         self.lines.append("  END")
-        info.procs.append(ProcSig(name, [(p, Ty("F", bits)) for p in params], Ty("F", bits), template, bits))
+        info.procs.append(
+            ProcSig(name, [(p, Ty("F", bits)) for p in params], Ty("F", bits), template, bits)
+        )
 
     def proc(self, info: CompInfo) -> None:
         name = self.fresh("proc")
         params = [(self.fresh("a"), self.scalar_ty()) for _ in range(self.rng.randint(0, 3))]
         result = self.scalar_ty() if self.chance(0.75) else None
-        body = Body(self, info, [Var(n, t, False) for n, t in params], period=None, proc_result=result)
+        body = Body(
+            self, info, [Var(n, t, False) for n, t in params], period=None, proc_result=result
+        )
         lines = body.statements(self.rng.randint(1, 2 + 2 * self.size), 0)
         if result is not None:
             lines.append(f"RETURN {body.expr(result, 0).text}")
         sig = ", ".join(f"{n}: {t.spell()}" for n, t in params)
-        self.lines.append(f"  PROC {name}({sig})" + (f" -> {result.spell()}" if result is not None else ""))
+        self.lines.append(
+            f"  PROC {name}({sig})" + (f" -> {result.spell()}" if result is not None else "")
+        )
         self.lines += [f"    {line}" for line in lines]
         self.lines.append("  END")
         info.procs.append(ProcSig(name, params, result))
 
     def loop(self, info: CompInfo, seconds: Fraction) -> None:
-        unit, scale = self.rng.choice((("ms", Fraction(1, 1000)), ("s", Fraction(1)), ("us", Fraction(1, 10**6))))
+        unit, scale = self.rng.choice(
+            (("ms", Fraction(1, 1000)), ("s", Fraction(1)), ("us", Fraction(1, 10**6)))
+        )
         value = seconds / scale
         text = str(value.numerator) if value.denominator == 1 else _decimal(value)
         body = Body(self, info, [], period=GUnit.of((unit, 1)), proc_result=None)
@@ -324,8 +412,14 @@ def _decimal(value: Fraction) -> str:
 class Body:
     """Statements and expressions of one PROC or LOOP body."""
 
-    def __init__(self, gen: ProgramGenerator, info: CompInfo, params: list[Var], period: GUnit | None,
-                 proc_result: Ty | None):
+    def __init__(
+        self,
+        gen: ProgramGenerator,
+        info: CompInfo,
+        params: list[Var],
+        period: GUnit | None,
+        proc_result: Ty | None,
+    ):
         self.g = gen
         self.rng = gen.rng
         self.info = info
@@ -343,7 +437,9 @@ class Body:
         names = names + [Var(r, I32, False) for r, _ in info.rings]
         names = names + [Var(n, I32, False) for n, _ in self.loop_vars]
         for sub_name, sub in info.subs:
-            names = names + [Var(f"{sub_name}.{v.name}", v.ty, False) for v in sub.outputs + sub.params]
+            names = names + [
+                Var(f"{sub_name}.{v.name}", v.ty, False) for v in sub.outputs + sub.params
+            ]
         return names + [v for scope in self.scopes for v in scope]
 
     def writable(self) -> list[Var]:
@@ -384,7 +480,9 @@ class Body:
             typed = self.g.chance(0.4)
             value = self.expr(ty, 0)
             self.scopes[-1].append(Var(name, ty, True))
-            typed = typed or (value.open and ty.kind == "F" and ty.bits == 64)  # a bare literal would be F32
+            typed = typed or (
+                value.open and ty.kind == "F" and ty.bits == 64
+            )  # a bare literal would be F32
             return [f"LET {name}{': ' + ty.spell() if typed else ''} = {value.text}"]
         if r < 0.45:
             targets = self.writable()
@@ -413,7 +511,9 @@ class Body:
             sub_name, sub = rng.choice(self.info.subs)
             sig = rng.choice(sub.procs) if sub.procs else None
             if sig is not None:
-                call = self.call_text(sig, sig.result or Ty("F", sig.bits or 32), 1, prefix=f"{sub_name}.")
+                call = self.call_text(
+                    sig, sig.result or Ty("F", sig.bits or 32), 1, prefix=f"{sub_name}."
+                )
                 return [call] if call is not None else []
             return []
         if r < 0.78:
@@ -446,7 +546,10 @@ class Body:
             return lines + ["END"]
         if not self.embedded and r < 0.95:
             counter = self.g.fresh("w")
-            lines = [f"LET {counter}: I32 = 0", f"WHILE {counter} < {rng.randint(1, 4)} AND {self.expr(BOOL, 2).text}"]
+            lines = [
+                f"LET {counter}: I32 = 0",
+                f"WHILE {counter} < {rng.randint(1, 4)} AND {self.expr(BOOL, 2).text}",
+            ]
             lines += self.nested(rng.randint(1, 2), depth)
             return lines + [f"  {counter} = {counter} + 1", "END"]
         return []
@@ -459,7 +562,9 @@ class Body:
         F = lambda unit: Ty("F", ty.bits, unit)  # noqa: E731
         other = [v for v in g.palette if g.meaning(v).dims != m.dims and not v.bare]
         w = g.rescaled(u)
-        kinds = (["swap-unit", "operand"] if other else []) + (["rescale-unit", "drop-to"] if w is not None else [])
+        kinds = (["swap-unit", "operand"] if other else []) + (
+            ["rescale-unit", "drop-to"] if w is not None else []
+        )
         kinds += ["to-dimension"] if other and w is not None else []
         kinds += ["exponent"] if any(m.dims) else []
         kinds += ["function"] if m.is_one else []
@@ -477,18 +582,28 @@ class Body:
             orig, mutant, code = f"({y} TO {u.spell()})", y, "E0102"
         elif kind == "to-dimension":
             y = self.closed(F(w), 1)
-            orig, mutant, code = f"({y} TO {u.spell()})", f"({y} TO {rng.choice(other).spell()})", "E0103"
+            orig, mutant, code = (
+                f"({y} TO {u.spell()})",
+                f"({y} TO {rng.choice(other).spell()})",
+                "E0103",
+            )
         elif kind == "exponent":
             z = _atomic(self.closed(F(u ** Fraction(1, 2)), 1))
             orig, mutant, code = f"({z} ^ 2)", f"({z} ^ 3)", "E0101"
         elif kind == "operand":
             a = self.closed(ty, 1)
-            orig, mutant, code = f"({a} + {self.expr(ty, 1).text})", f"({a} + {lit}[{rng.choice(other).spell()}])", "E0100"
+            orig, mutant, code = (
+                f"({a} + {self.expr(ty, 1).text})",
+                f"({a} + {lit}[{rng.choice(other).spell()}])",
+                "E0100",
+            )
         else:
             d = self.closed(ty, 1)
             orig, mutant, code = f"sin({d})", f"sin({lit}[m])", "E0104"
         k = len(g.mutations)
-        g.mutations.append(Mutation(k, f"{target.name} = {orig}", f"{target.name} = {mutant}", code, kind))
+        g.mutations.append(
+            Mutation(k, f"{target.name} = {orig}", f"{target.name} = {mutant}", code, kind)
+        )
         return f"{target.name} = {orig}  # @mutant{k}"
 
     def index(self, pool: PoolVar) -> str:
@@ -501,7 +616,9 @@ class Body:
         if rings:
             options += ["ring"] * 2
         counters = [v for v in self.readable() if v.ty == I32 and v.name not in self.g.const_names]
-        if not self.embedded and counters and self.g.chance(0.05):  # checked at run time; may fault alike everywhere
+        if (
+            not self.embedded and counters and self.g.chance(0.05)
+        ):  # checked at run time; may fault alike everywhere
             return f"({self.rng.choice(counters).name} + {self.expr(I32, 2).text})"
         choice = rng.choice(options)
         if choice == "const":
@@ -527,7 +644,11 @@ class Body:
 
     def leaf(self, ty: Ty) -> Expr:
         options = self.matching(ty)
-        if ty.kind == "F" and self.period is not None and self.g.meaning(ty.unit).dims == self.g.meaning(self.period).dims:
+        if (
+            ty.kind == "F"
+            and self.period is not None
+            and self.g.meaning(ty.unit).dims == self.g.meaning(self.period).dims
+        ):
             options = options + [Var("PERIOD", ty, False)]
         pools = [p for p in self.info.pools if self.g.same(p.elem, ty)]
         if pools and self.g.chance(0.3):
@@ -562,8 +683,27 @@ class Body:
         u, bits = ty.unit, ty.bits
         m = g.meaning(u)
         F = lambda unit: Ty("F", bits, unit)  # noqa: E731
-        choice = rng.choice(("add", "sub", "mul", "div", "neg", "to", "abs", "floor", "minmax", "clamp", "sqrt",
-                             "pow", "prec", "call", "dimless", "dimless", "sub_read"))
+        choice = rng.choice(
+            (
+                "add",
+                "sub",
+                "mul",
+                "div",
+                "neg",
+                "to",
+                "abs",
+                "floor",
+                "minmax",
+                "clamp",
+                "sqrt",
+                "pow",
+                "prec",
+                "call",
+                "dimless",
+                "dimless",
+                "sub_read",
+            )
+        )
         if choice in ("add", "sub"):
             a, b = self.expr(ty, depth), self.expr(ty, depth)
             return Expr(f"({a.text} {'+' if choice == 'add' else '-'} {b.text})", a.open and b.open)
@@ -586,18 +726,40 @@ class Body:
         if choice in ("abs", "floor"):
             return Expr(f"{choice}({self.closed(ty, depth)})", False)
         if choice == "minmax":
-            return Expr(f"{rng.choice(('min', 'max'))}({self.closed(ty, depth)}, {self.expr(ty, depth).text})", False)
+            return Expr(
+                f"{rng.choice(('min', 'max'))}({self.closed(ty, depth)}, {self.expr(ty, depth).text})",
+                False,
+            )
         if choice == "clamp":
-            return Expr(f"clamp({self.closed(ty, depth)}, {self.expr(ty, depth).text}, {self.expr(ty, depth).text})", False)
+            return Expr(
+                f"clamp({self.closed(ty, depth)}, {self.expr(ty, depth).text}, {self.expr(ty, depth).text})",
+                False,
+            )
         if choice == "sqrt":
-            return Expr(f"sqrt({self.closed(F(u ** 2), depth)})", False)
+            return Expr(f"sqrt({self.closed(F(u**2), depth)})", False)
         if choice == "pow":
-            r = rng.choice((Fraction(2), Fraction(3), Fraction(-1), Fraction(1, 2), Fraction(3, 2), Fraction(-2),
-                            Fraction(1, 3), Fraction(2, 3)))
+            r = rng.choice(
+                (
+                    Fraction(2),
+                    Fraction(3),
+                    Fraction(-1),
+                    Fraction(1, 2),
+                    Fraction(3, 2),
+                    Fraction(-2),
+                    Fraction(1, 3),
+                    Fraction(2, 3),
+                )
+            )
             if r.denominator not in (1, 2) and not m.dimensionless:
                 r = Fraction(2)
             a = self.expr(F(u ** (1 / r)), depth)
-            exponent = str(r) if r.denominator == 1 and r > 0 else f"-{-r.numerator}" if r.denominator == 1 else f"({r})"
+            exponent = (
+                str(r)
+                if r.denominator == 1 and r > 0
+                else f"-{-r.numerator}"
+                if r.denominator == 1
+                else f"({r})"
+            )
             return Expr(f"({_atomic(a.text)} ^ {exponent})", a.open)
         if choice == "prec":
             other = Ty("F", 96 - bits, u)
@@ -616,7 +778,21 @@ class Body:
     def dimensionless(self, ty: Ty, depth: int) -> Expr:
         g, rng = self.g, self.rng
         bits = ty.bits
-        f = rng.choice(("sin", "cos", "tan", "asin", "acos", "atan", "exp", "log", "atan2", "cast", "hypot_ratio"))
+        f = rng.choice(
+            (
+                "sin",
+                "cos",
+                "tan",
+                "asin",
+                "acos",
+                "atan",
+                "exp",
+                "log",
+                "atan2",
+                "cast",
+                "hypot_ratio",
+            )
+        )
         if f == "atan2":
             w = Ty("F", bits, g.palette_unit())
             return Expr(f"atan2({self.closed(w, depth)}, {self.expr(w, depth).text})", False)
@@ -624,13 +800,22 @@ class Body:
             return Expr(f"F{bits}({self.closed(I32, depth)})", False)
         if f == "hypot_ratio":
             w = Ty("F", bits, g.palette_unit())
-            return Expr(f"(hypot({self.closed(w, depth)}, {self.expr(w, depth).text}) / {self.expr(w, depth).text})", False)
+            return Expr(
+                f"(hypot({self.closed(w, depth)}, {self.expr(w, depth).text}) / {self.expr(w, depth).text})",
+                False,
+            )
         return Expr(f"{f}({self.closed(ty, depth)})", False)
 
     def value_call(self, ty: Ty, depth: int) -> Expr | None:
-        candidates = [("", s) for s in self.callable] + [(f"{n}.", s) for n, sub in self.info.subs for s in sub.procs]
-        matches = [(p, s) for p, s in candidates if (s.generic and s.bits == ty.bits and ty.kind == "F")
-                   or (s.result is not None and not s.generic and self.g.same(s.result, ty))]
+        candidates = [("", s) for s in self.callable] + [
+            (f"{n}.", s) for n, sub in self.info.subs for s in sub.procs
+        ]
+        matches = [
+            (p, s)
+            for p, s in candidates
+            if (s.generic and s.bits == ty.bits and ty.kind == "F")
+            or (s.result is not None and not s.generic and self.g.same(s.result, ty))
+        ]
         if not matches:
             return None
         prefix, sig = self.rng.choice(matches)
@@ -653,21 +838,27 @@ class Body:
             case "sat" | "norm":
                 args = [self.sub(F(u), depth + 1, True), self.sub(F(u), depth + 1, True)]
             case "lerp":
-                args = [self.sub(F(u), depth + 1, True), self.sub(F(u), depth + 1, True), self.sub(F(ONE), depth + 1)]
+                args = [
+                    self.sub(F(u), depth + 1, True),
+                    self.sub(F(u), depth + 1, True),
+                    self.sub(F(ONE), depth + 1),
+                ]
             case "scale":
                 w = self.g.palette_unit()
                 args = [self.sub(F(w), depth + 1, True), self.sub(F(u / w), depth + 1, True)]
             case "square":
                 args = [self.sub(F(u ** Fraction(1, 2)), depth + 1, True)]
             case "root":
-                args = [self.sub(F(u ** 2), depth + 1, True)]
+                args = [self.sub(F(u**2), depth + 1, True)]
             case _:
                 raise AssertionError(sig.generic)
         return f"{prefix}{sig.name}({', '.join(a.text for a in args)})"
 
     def int_expr(self, depth: int) -> Expr:
         rng = self.rng
-        choice = rng.choice(("arith", "arith", "neg", "abs", "minmax", "clamp", "trunc", "len", "pow", "call"))
+        choice = rng.choice(
+            ("arith", "arith", "neg", "abs", "minmax", "clamp", "trunc", "len", "pow", "call")
+        )
         if choice == "arith":
             a, b = self.expr(I32, depth), self.expr(I32, depth)
             return Expr(f"({a.text} {rng.choice('+-*/%')} {b.text})", a.open and b.open)
@@ -677,9 +868,15 @@ class Body:
         if choice == "abs":
             return Expr(f"abs({self.closed(I32, depth)})", False)
         if choice == "minmax":
-            return Expr(f"{rng.choice(('min', 'max'))}({self.closed(I32, depth)}, {self.expr(I32, depth).text})", False)
+            return Expr(
+                f"{rng.choice(('min', 'max'))}({self.closed(I32, depth)}, {self.expr(I32, depth).text})",
+                False,
+            )
         if choice == "clamp":
-            return Expr(f"clamp({self.closed(I32, depth)}, {self.expr(I32, depth).text}, {self.expr(I32, depth).text})", False)
+            return Expr(
+                f"clamp({self.closed(I32, depth)}, {self.expr(I32, depth).text}, {self.expr(I32, depth).text})",
+                False,
+            )
         if choice == "trunc":
             return Expr(f"I32({self.expr(Ty('F', rng.choice((32, 64))), depth).text})", False)
         if choice == "len" and self.info.pools:
@@ -695,21 +892,31 @@ class Body:
 
     def bool_expr(self, depth: int) -> Expr:
         rng = self.rng
-        choice = rng.choice(("cmp", "cmp", "cmp", "and", "or", "not", "nan", "finite", "call", "eq"))
+        choice = rng.choice(
+            ("cmp", "cmp", "cmp", "and", "or", "not", "nan", "finite", "call", "eq")
+        )
         if choice == "cmp":
             ty = self.g.scalar_ty() if self.g.chance(0.8) else I32
             if ty.kind == "B":
                 ty = I32
             a, b = self.expr(ty, depth), self.expr(ty, depth)
-            return Expr(f"({a.text} {rng.choice(('<', '<=', '>', '>=', '==', '!='))} {b.text})", False)
+            return Expr(
+                f"({a.text} {rng.choice(('<', '<=', '>', '>=', '==', '!='))} {b.text})", False
+            )
         if choice in ("and", "or"):
-            return Expr(f"({self.expr(BOOL, depth).text} {choice.upper()} {self.expr(BOOL, depth).text})", False)
+            return Expr(
+                f"({self.expr(BOOL, depth).text} {choice.upper()} {self.expr(BOOL, depth).text})",
+                False,
+            )
         if choice == "not":
             return Expr(f"(NOT {self.expr(BOOL, depth).text})", False)
         if choice in ("nan", "finite"):
             return Expr(f"is_{choice}({self.expr(self.g.float_ty(), depth).text})", False)
         if choice == "eq":
-            return Expr(f"({self.expr(BOOL, depth).text} {rng.choice(('==', '!='))} {self.expr(BOOL, depth).text})", False)
+            return Expr(
+                f"({self.expr(BOOL, depth).text} {rng.choice(('==', '!='))} {self.expr(BOOL, depth).text})",
+                False,
+            )
         call = self.value_call(BOOL, depth)
         return call if call is not None else self.leaf(BOOL)
 

@@ -18,12 +18,17 @@ class MutationResult:
 
     @property
     def ok(self) -> bool:
-        return bool(self.found) and all(line == self.line for line, _ in self.found) and any(
-            code == self.mutation.code for _, code in self.found)
+        return (
+            bool(self.found)
+            and all(line == self.line for line, _ in self.found)
+            and any(code == self.mutation.code for _, code in self.found)
+        )
 
     def describe(self) -> str:
-        return (f"seed {self.seed} {self.mutation.kind}: line {self.line} `{self.mutation.mutant}` should give "
-                f"{self.mutation.code} there; got {', '.join(f'{c} at line {n}' for n, c in self.found) or 'no error'}")
+        return (
+            f"seed {self.seed} {self.mutation.kind}: line {self.line} `{self.mutation.mutant}` should give "
+            f"{self.mutation.code} there; got {', '.join(f'{c} at line {n}' for n, c in self.found) or 'no error'}"
+        )
 
 
 def mutants(seed: int, size: int = 1) -> tuple[str, list[tuple[Mutation, int, str]]]:
@@ -37,7 +42,9 @@ def mutants(seed: int, size: int = 1) -> tuple[str, list[tuple[Mutation, int, st
         index = next(i for i, line in enumerate(lines) if line.endswith(marker))
         mutated = lines[index].replace(m.original, m.mutant, 1)
         assert mutated != lines[index], m
-        found.append((m, index + 1, "\n".join(lines[:index] + [mutated] + lines[index + 1:]) + "\n"))
+        found.append(
+            (m, index + 1, "\n".join(lines[:index] + [mutated] + lines[index + 1 :]) + "\n")
+        )
     return source, found
 
 
@@ -49,6 +56,8 @@ def check_mutants(seed: int, size: int = 1) -> tuple[bool, list[MutationResult]]
     results = []
     for m, line, mutated in sites:
         result = compile_source(mutated.encode(), f"mutant{seed}.aero")
-        errors = tuple((d.span.line, d.code) for d in result.diagnostics.sorted() if d.severity == "error")
+        errors = tuple(
+            (d.span.line, d.code) for d in result.diagnostics.sorted() if d.severity == "error"
+        )
         results.append(MutationResult(seed, m, line, mutated, errors))
     return True, results

@@ -22,8 +22,14 @@ def units(lines: list[str]) -> list[tuple[int, int]]:
             continue
         if text.startswith(BLOCK_OPENERS):
             depth = _indent(line)
-            end = next((j for j in range(i + 1, len(lines))
-                        if _indent(lines[j]) == depth and lines[j].strip() == "END"), None)
+            end = next(
+                (
+                    j
+                    for j in range(i + 1, len(lines))
+                    if _indent(lines[j]) == depth and lines[j].strip() == "END"
+                ),
+                None,
+            )
             if end is not None:
                 found.append((i, end + 1))
             continue
@@ -38,7 +44,7 @@ def _unwrapped(lines: list[str], start: int, end: int) -> list[str] | None:
         return None
     depth = _indent(lines[start])
     body = []
-    for line in lines[start + 1:end - 1]:
+    for line in lines[start + 1 : end - 1]:
         if _indent(line) == depth and line.strip().startswith(("ELIF", "ELSE")):
             break
         body.append(line[2:])

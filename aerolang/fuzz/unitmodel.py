@@ -69,27 +69,50 @@ def _norm(exps: dict) -> tuple:
 F = Fraction
 # name: (dimension, exact factor to SI, power of pi); only built-in atoms of LANGUAGE.md section 3.
 BUILTIN_ATOMS: dict[str, Meaning] = {
-    "m": Meaning.of({"L": 1}), "s": Meaning.of({"T": 1}), "kg": Meaning.of({"M": 1}),
-    "A": Meaning.of({"I": 1}), "K": Meaning.of({"K": 1}), "rad": Meaning.of({}),
-    "N": Meaning.of({"M": 1, "L": 1, "T": -2}), "J": Meaning.of({"M": 1, "L": 2, "T": -2}),
-    "W": Meaning.of({"M": 1, "L": 2, "T": -3}), "Pa": Meaning.of({"M": 1, "L": -1, "T": -2}),
-    "Hz": Meaning.of({"T": -1}), "V": Meaning.of({"M": 1, "L": 2, "T": -3, "I": -1}),
-    "km": Meaning.of({"L": 1}, F(1000)), "mm": Meaning.of({"L": 1}, F(1, 1000)),
-    "ft": Meaning.of({"L": 1}, F("0.3048")), "in": Meaning.of({"L": 1}, F("0.0254")),
-    "nmi": Meaning.of({"L": 1}, F(1852)), "ms": Meaning.of({"T": 1}, F(1, 1000)),
-    "us": Meaning.of({"T": 1}, F(1, 10**6)), "min": Meaning.of({"T": 1}, F(60)),
-    "h": Meaning.of({"T": 1}, F(3600)), "g": Meaning.of({"M": 1}, F(1, 1000)),
-    "lb": Meaning.of({"M": 1}, F("0.45359237")), "deg": Meaning.of({}, F(1, 180), 1),
-    "rev": Meaning.of({}, F(2), 1), "rpm": Meaning.of({"T": -1}, F(1, 30), 1),
-    "kt": Meaning.of({"L": 1, "T": -1}, F(1852, 3600)), "kN": Meaning.of({"M": 1, "L": 1, "T": -2}, F(1000)),
+    "m": Meaning.of({"L": 1}),
+    "s": Meaning.of({"T": 1}),
+    "kg": Meaning.of({"M": 1}),
+    "A": Meaning.of({"I": 1}),
+    "K": Meaning.of({"K": 1}),
+    "rad": Meaning.of({}),
+    "N": Meaning.of({"M": 1, "L": 1, "T": -2}),
+    "J": Meaning.of({"M": 1, "L": 2, "T": -2}),
+    "W": Meaning.of({"M": 1, "L": 2, "T": -3}),
+    "Pa": Meaning.of({"M": 1, "L": -1, "T": -2}),
+    "Hz": Meaning.of({"T": -1}),
+    "V": Meaning.of({"M": 1, "L": 2, "T": -3, "I": -1}),
+    "km": Meaning.of({"L": 1}, F(1000)),
+    "mm": Meaning.of({"L": 1}, F(1, 1000)),
+    "ft": Meaning.of({"L": 1}, F("0.3048")),
+    "in": Meaning.of({"L": 1}, F("0.0254")),
+    "nmi": Meaning.of({"L": 1}, F(1852)),
+    "ms": Meaning.of({"T": 1}, F(1, 1000)),
+    "us": Meaning.of({"T": 1}, F(1, 10**6)),
+    "min": Meaning.of({"T": 1}, F(60)),
+    "h": Meaning.of({"T": 1}, F(3600)),
+    "g": Meaning.of({"M": 1}, F(1, 1000)),
+    "lb": Meaning.of({"M": 1}, F("0.45359237")),
+    "deg": Meaning.of({}, F(1, 180), 1),
+    "rev": Meaning.of({}, F(2), 1),
+    "rpm": Meaning.of({"T": -1}, F(1, 30), 1),
+    "kt": Meaning.of({"L": 1, "T": -1}, F(1852, 3600)),
+    "kN": Meaning.of({"M": 1, "L": 1, "T": -2}, F(1000)),
     "lbf": Meaning.of({"M": 1, "L": 1, "T": -2}, F("0.45359237") * F("9.80665")),
-    "bar": Meaning.of({"M": 1, "L": -1, "T": -2}, F(100000)), "kPa": Meaning.of({"M": 1, "L": -1, "T": -2}, F(1000)),
+    "bar": Meaning.of({"M": 1, "L": -1, "T": -2}, F(100000)),
+    "kPa": Meaning.of({"M": 1, "L": -1, "T": -2}, F(1000)),
     "mA": Meaning.of({"I": 1}, F(1, 1000)),
 }
 
 # Atoms that may replace each other in a TO (same dimension, usually a different scale).
-RESCALE_GROUPS = (("m", "km", "mm", "ft", "in", "nmi"), ("s", "ms", "us", "min", "h"), ("kg", "g", "lb"),
-                  ("rad", "deg", "rev"), ("N", "kN", "lbf"), ("Pa", "bar", "kPa"), ("A", "mA"))
+RESCALE_GROUPS = (
+    ("m", "km", "mm", "ft", "in", "nmi"),
+    ("s", "ms", "us", "min", "h"),
+    ("kg", "g", "lb"),
+    ("rad", "deg", "rev"),
+    ("N", "kN", "lbf"),
+    ("Pa", "bar", "kPa"),
+    ("A", "mA"),
+)
 
 
 @dataclass(frozen=True, slots=True)
@@ -113,7 +136,7 @@ class GUnit:
         return GUnit._make(exps)
 
     def __truediv__(self, o: "GUnit") -> "GUnit":
-        return self * o ** -1
+        return self * o**-1
 
     def __pow__(self, r) -> "GUnit":
         return GUnit._make({a: e * Fraction(r) for a, e in self.atoms})

@@ -15,7 +15,14 @@ from collections import Counter
 from dataclasses import dataclass
 
 from aerolang.backends.c import fold
-from aerolang.backends.c.literals import c_type, const_literal, float_literal, int_literal, rounded, value_literal
+from aerolang.backends.c.literals import (
+    c_type,
+    const_literal,
+    float_literal,
+    int_literal,
+    rounded,
+    value_literal,
+)
 from aerolang.backends.c.operands import operands
 from aerolang.backends.c.symbols import ComponentSymbols, ModuleSymbols
 from aerolang.ir import nodes
@@ -60,9 +67,19 @@ def _suffix(t) -> str:
 class BodyWriter:
     """Writes one C function body; `checked` means POOL indices are checked at run time."""
 
-    def __init__(self, symbols: ModuleSymbols, component: ComponentSymbols, locals_map: dict[str, str],
-                 body: nodes.Block, checked: bool, params: tuple[nodes.Local, ...] = (), depth: int = 1):
-        self.final_return = body.body[-1] if body.body and isinstance(body.body[-1], nodes.Return) else None
+    def __init__(
+        self,
+        symbols: ModuleSymbols,
+        component: ComponentSymbols,
+        locals_map: dict[str, str],
+        body: nodes.Block,
+        checked: bool,
+        params: tuple[nodes.Local, ...] = (),
+        depth: int = 1,
+    ):
+        self.final_return = (
+            body.body[-1] if body.body and isinstance(body.body[-1], nodes.Return) else None
+        )
         self.symbols = symbols
         self.component = component
         self.locals_map = locals_map
@@ -75,10 +92,18 @@ class BodyWriter:
         # (line of the declaration, C name) per open block, innermost last; parameters at line -1
         self.scopes: list[list[tuple[int, str]]] = [[(-1, locals_map[p.name]) for p in params]]
         self.declarations: list[tuple[int, str, int]] = []  # (line, C name, end of its block)
-        self.uses = Counter(op.id for i in instructions(body) for op in operands(i) if isinstance(op, nodes.Temp))
+        self.uses = Counter(
+            op.id for i in instructions(body) for op in operands(i) if isinstance(op, nodes.Temp)
+        )
 
-        self.next_fresh = 1 + max((i.dest.id for i in instructions(body)
-                                   if isinstance(getattr(i, "dest", None), nodes.Temp)), default=0)
+        self.next_fresh = 1 + max(
+            (
+                i.dest.id
+                for i in instructions(body)
+                if isinstance(getattr(i, "dest", None), nodes.Temp)
+            ),
+            default=0,
+        )
 
     # --- output ---------------------------------------------------------------------------
     def line(self, text: str) -> None:
@@ -87,7 +112,11 @@ class BodyWriter:
     def child(self) -> "BodyWriter":
         """A writer sharing this one's state, to find out whether a block needs statements."""
         other = object.__new__(BodyWriter)
-        other.symbols, other.component, other.locals_map = self.symbols, self.component, self.locals_map
+        other.symbols, other.component, other.locals_map = (
+            self.symbols,
+            self.component,
+            self.locals_map,
+        )
         other.checked, other.uses, other.next_fresh = self.checked, self.uses, self.next_fresh
         other.final_return = self.final_return
         other.lines, other.depth, other.pending = [], self.depth, dict(self.pending)
@@ -126,8 +155,12 @@ class BodyWriter:
                 return Expr(self.field(op), False)
             case nodes.ConstRef(name=n, type=t):
                 value = self.symbols.consts[n]
-                return Expr(float_literal(rounded(value.value, t.bits), t.bits) if isinstance(t, Float)
-                            else const_literal(nodes.Const(value.value, t)), False)
+                return Expr(
+                    float_literal(rounded(value.value, t.bits), t.bits)
+                    if isinstance(t, Float)
+                    else const_literal(nodes.Const(value.value, t)),
+                    False,
+                )
         raise AssertionError(op)
 
     def simple(self, op: nodes.Operand) -> Expr:
@@ -256,10 +289,16 @@ class BodyWriter:
         while self.scopes:
             self.close_scope()
         code = [_COMMENT.sub("", line) for line in self.lines]
-        unread = [(line, name) for line, name, end in self.declarations if not _read(name, code[line + 1:end])]
+        unread = [
+            (line, name)
+            for line, name, end in self.declarations
+            if not _read(name, code[line + 1 : end])
+        ]
         lines = list(self.lines)
         for line, name in sorted(unread, reverse=True):
-            indent = lines[line][: len(lines[line]) - len(lines[line].lstrip())] if line >= 0 else INDENT
+            indent = (
+                lines[line][: len(lines[line]) - len(lines[line].lstrip())] if line >= 0 else INDENT
+            )
             lines.insert(line + 1, f"{indent}(void){name};")
         return lines
 
@@ -268,8 +307,11 @@ class BodyWriter:
 
     def call_into(self, call: nodes.Instr, use: nodes.Instr) -> bool:
         """`x = f(...)` / `T x = f(...)` / `return f(...)` for a PROC result used once, at once."""
-        if not (self.single_use_call(call) and isinstance(use, (nodes.Copy, nodes.Declare, nodes.Return))
-                and use.value == call.dest):
+        if not (
+            self.single_use_call(call)
+            and isinstance(use, (nodes.Copy, nodes.Declare, nodes.Return))
+            and use.value == call.dest
+        ):
             return False
         self.pending[call.dest.id] = (call.dest, Expr(self.proc_call(call), False))
         self.instr(use)
@@ -289,7 +331,9 @@ class BodyWriter:
                 self.define(i.dest, self.binop(i))
             case nodes.UnOp(dest=d, op="not", operand=a):
                 self.define(d, Expr(f"!{self.val(a).nested()}", True))
-            case nodes.UnOp(dest=d, op="neg", operand=a) if isinstance(d.type, Int) and self.constant(a) is not None:
+            case nodes.UnOp(dest=d, op="neg", operand=a) if (
+                isinstance(d.type, Int) and self.constant(a) is not None
+            ):
                 value = wrap_i32(-self.constant(a))
                 self.val(a)  # consumed
                 self.const_temps[d.id] = value
@@ -339,7 +383,9 @@ class BodyWriter:
                 if d is None:
                     self.line(f"{call};")
                 elif self.uses[d.id] == 0:
-                    self.line(f"(void){call};")  # a call on its own line: result discarded (rule 17.7)
+                    self.line(
+                        f"(void){call};"
+                    )  # a call on its own line: result discarded (rule 17.7)
                 else:
                     self.line(f"const {c_type(d.type)} t{d.id} = {call};")
             case nodes.Return(value=v):
@@ -363,7 +409,9 @@ class BodyWriter:
         values = [self.val(a).text for a in i.args]
         callee = self.symbols.components[i.component].procs[i.proc]
         if callee.takes_self:
-            values.insert(0, f"&self->{self.component.instances[i.path[0]].c_name}" if i.path else "self")
+            values.insert(
+                0, f"&self->{self.component.instances[i.path[0]].c_name}" if i.path else "self"
+            )
         return f"{callee.c_name}({', '.join(values)})"
 
     def binop(self, i: nodes.BinOp) -> Expr:
@@ -491,7 +539,9 @@ class BodyWriter:
         self.block(i.bounds_block)
         start = self.val(i.start)
         stop = self.val(i.stop)
-        if not isinstance(i.stop, (nodes.Const, nodes.ConstRef)):  # evaluated once, before the first iteration
+        if not isinstance(
+            i.stop, (nodes.Const, nodes.ConstRef)
+        ):  # evaluated once, before the first iteration
             name = f"t{i.stop.id}" if isinstance(i.stop, nodes.Temp) else self.fresh()
             self.flush()
             self.line(f"const int32_t {name} = {stop.text};")
@@ -526,4 +576,3 @@ class BodyWriter:
         self.flush()
         self.depth -= 1
         self.line("}")
-

@@ -26,10 +26,24 @@ INSN_PLUGIN_SOURCE = ARM_DIR / "qemu_insn_count.c"
 LINKER_SCRIPT = ARM_DIR / "cm.ld"
 
 WARNINGS = (
-    "-Wall", "-Wextra", "-Wpedantic", "-Wconversion", "-Wdouble-promotion", "-Wshadow",
-    "-Wcast-qual", "-Wmissing-prototypes", "-Wstrict-prototypes", "-Wundef", "-Werror",
+    "-Wall",
+    "-Wextra",
+    "-Wpedantic",
+    "-Wconversion",
+    "-Wdouble-promotion",
+    "-Wshadow",
+    "-Wcast-qual",
+    "-Wmissing-prototypes",
+    "-Wstrict-prototypes",
+    "-Wundef",
+    "-Werror",
 )
-COMMON_CFLAGS = ("-std=c99", "-ffp-contract=off", "-ffunction-sections", "-fdata-sections") + WARNINGS
+COMMON_CFLAGS = (
+    "-std=c99",
+    "-ffp-contract=off",
+    "-ffunction-sections",
+    "-fdata-sections",
+) + WARNINGS
 OPT_LEVELS = ("-O0", "-O1", "-O2", "-O3", "-Os", "-Og")
 
 
@@ -41,16 +55,28 @@ class Target:
 
 
 TARGETS = {
-    "cortex-m4": Target("cortex-m4", ("-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16"),
-                        "mps2-an386"),
-    "cortex-m3": Target("cortex-m3", ("-mcpu=cortex-m3", "-mthumb", "-mfloat-abi=soft"), "mps2-an385"),
-    "cortex-m7": Target("cortex-m7", ("-mcpu=cortex-m7", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv5-d16"),
-                        "mps2-an500"),
+    "cortex-m4": Target(
+        "cortex-m4",
+        ("-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16"),
+        "mps2-an386",
+    ),
+    "cortex-m3": Target(
+        "cortex-m3", ("-mcpu=cortex-m3", "-mthumb", "-mfloat-abi=soft"), "mps2-an385"
+    ),
+    "cortex-m7": Target(
+        "cortex-m7",
+        ("-mcpu=cortex-m7", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv5-d16"),
+        "mps2-an500",
+    ),
 }
 # Tag_CPU_name in a linked ELF's build attributes (the architecture after merging with the
 # libraries, or the CPU for a single object), to find the board for a given ELF
-_MACHINE_BY_CPU_NAME = {"7e-m": "mps2-an386", "cortex-m4": "mps2-an386",
-                        "7-m": "mps2-an385", "cortex-m3": "mps2-an385"}
+_MACHINE_BY_CPU_NAME = {
+    "7e-m": "mps2-an386",
+    "cortex-m4": "mps2-an386",
+    "7-m": "mps2-an385",
+    "cortex-m3": "mps2-an385",
+}
 
 
 class CortexMError(RuntimeError):
@@ -76,14 +102,20 @@ class SectionSizes:
 def _tool(name: str) -> str:
     found = shutil.which(name)
     if found is None:
-        raise CortexMError(f"{name} not found on PATH; install the cross toolchain with `make toolchain`")
+        raise CortexMError(
+            f"{name} not found on PATH; install the cross toolchain with `make toolchain`"
+        )
     return found
 
 
 def _run(cmd: Sequence[str], what: str) -> subprocess.CompletedProcess[str]:
-    done = subprocess.run(list(cmd), capture_output=True, text=True, stdin=subprocess.DEVNULL, check=False)
+    done = subprocess.run(
+        list(cmd), capture_output=True, text=True, stdin=subprocess.DEVNULL, check=False
+    )
     if done.returncode != 0:
-        raise CortexMError(f"{what} failed (exit {done.returncode}):\n$ {' '.join(cmd)}\n{done.stderr.strip()}")
+        raise CortexMError(
+            f"{what} failed (exit {done.returncode}):\n$ {' '.join(cmd)}\n{done.stderr.strip()}"
+        )
     return done
 
 
@@ -104,7 +136,9 @@ def build_elf(
     if cpu not in TARGETS:
         raise CortexMError(f"unknown cpu {cpu!r}; choose one of {', '.join(TARGETS)}")
     if opt not in OPT_LEVELS:
-        raise CortexMError(f"unknown optimisation level {opt!r}; choose one of {', '.join(OPT_LEVELS)}")
+        raise CortexMError(
+            f"unknown optimisation level {opt!r}; choose one of {', '.join(OPT_LEVELS)}"
+        )
     target = TARGETS[cpu]
     user_sources = [Path(s).resolve() for s in sources]
     if not user_sources:
@@ -123,15 +157,32 @@ def build_elf(
         _run([gcc, *cflags, "-c", str(src), "-o", str(obj)], f"compiling {src.name} for {cpu}")
         objects.append(obj)
     elf = out / f"{name}.elf"
-    _run([gcc, *target.arch_flags, "-nostartfiles", "-T", str(LINKER_SCRIPT), "-Wl,--gc-sections",
-          *map(str, objects), "-lm", "-lc", "-lgcc", "-o", str(elf)], f"linking {elf.name}")
+    _run(
+        [
+            gcc,
+            *target.arch_flags,
+            "-nostartfiles",
+            "-T",
+            str(LINKER_SCRIPT),
+            "-Wl,--gc-sections",
+            *map(str, objects),
+            "-lm",
+            "-lc",
+            "-lgcc",
+            "-o",
+            str(elf),
+        ],
+        f"linking {elf.name}",
+    )
     return elf
 
 
 def machine_for(elf: str | Path) -> str:
     """QEMU board for an ELF built by build_elf, from its build attributes (Tag_CPU_name; an
     FPv5 double-precision FPU tells the Cortex-M7 from the M4F, both architecture v7E-M)."""
-    attrs = _run([_tool("arm-none-eabi-readelf"), "-A", str(elf)], f"reading attributes of {elf}").stdout
+    attrs = _run(
+        [_tool("arm-none-eabi-readelf"), "-A", str(elf)], f"reading attributes of {elf}"
+    ).stdout
     if "Tag_FP_arch: FPv5" in attrs:
         return TARGETS["cortex-m7"].machine
     for line in attrs.splitlines():
@@ -143,8 +194,9 @@ def machine_for(elf: str | Path) -> str:
     raise CortexMError(f"{elf}: no Tag_CPU_name attribute; was it built by build_elf?")
 
 
-def run_qemu(elf: str | Path, timeout_s: float = 30.0, machine: str | None = None,
-             plugin: str | None = None) -> tuple[int, str]:
+def run_qemu(
+    elf: str | Path, timeout_s: float = 30.0, machine: str | None = None, plugin: str | None = None
+) -> tuple[int, str]:
     """Run `elf` under qemu-system-arm; returns (exit status = main's return value, output).
 
     Semihosting goes to a file chardev and stdin is /dev/null, so nothing depends on a
@@ -159,53 +211,79 @@ def run_qemu(elf: str | Path, timeout_s: float = 30.0, machine: str | None = Non
     qemu = _tool("qemu-system-arm")
     with tempfile.TemporaryDirectory(prefix="aero-qemu-") as tmp:
         out_file = Path(tmp) / "semihost.out"
-        cmd = [qemu, "-M", board, "-display", "none", "-monitor", "none", "-serial", "none",
-               "-chardev", f"file,id=semihost,path={out_file}",
-               "-semihosting-config", "enable=on,target=native,chardev=semihost",
-               "-kernel", str(elf_path)]
+        cmd = [
+            qemu,
+            "-M",
+            board,
+            "-display",
+            "none",
+            "-monitor",
+            "none",
+            "-serial",
+            "none",
+            "-chardev",
+            f"file,id=semihost,path={out_file}",
+            "-semihosting-config",
+            "enable=on,target=native,chardev=semihost",
+            "-kernel",
+            str(elf_path),
+        ]
         if plugin is not None:
             cmd += ["-plugin", plugin, "-d", "plugin"]
-        proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                                stderr=subprocess.PIPE, text=True)
+        proc = subprocess.Popen(
+            cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        )
         try:
             _, stderr = proc.communicate(timeout=timeout_s)
         except subprocess.TimeoutExpired:
             proc.kill()
             proc.communicate()
             partial = out_file.read_text(errors="replace") if out_file.exists() else ""
-            raise QemuTimeout(f"{elf_path.name} did not exit within {timeout_s} s on {board}", partial) from None
+            raise QemuTimeout(
+                f"{elf_path.name} did not exit within {timeout_s} s on {board}", partial
+            ) from None
         output = out_file.read_text(errors="replace") if out_file.exists() else ""
     if plugin is not None:
         output += "--- qemu stderr ---\n" + stderr
     elif proc.returncode != 0 and not output and stderr.strip():
         # QEMU itself failed (bad ELF, lockup) rather than the guest returning non-zero
-        raise CortexMError(f"qemu-system-arm failed on {elf_path.name} (exit {proc.returncode}): {stderr.strip()}")
+        raise CortexMError(
+            f"qemu-system-arm failed on {elf_path.name} (exit {proc.returncode}): {stderr.strip()}"
+        )
     return proc.returncode, output
 
 
 def size_report(elf_or_objects: str | Path | Iterable[str | Path]) -> tuple[SectionSizes, ...]:
     """text/data/bss bytes (Berkeley format of arm-none-eabi-size) per ELF or object file."""
-    paths = [Path(elf_or_objects)] if isinstance(elf_or_objects, (str, Path)) else [Path(p) for p in elf_or_objects]
+    paths = (
+        [Path(elf_or_objects)]
+        if isinstance(elf_or_objects, (str, Path))
+        else [Path(p) for p in elf_or_objects]
+    )
     if not paths:
         return ()
     for p in paths:
         if not p.is_file():
             raise CortexMError(f"size_report: file not found: {p}")
-    listing = _run([_tool("arm-none-eabi-size"), "-B", *map(str, paths)], "arm-none-eabi-size").stdout
+    listing = _run(
+        [_tool("arm-none-eabi-size"), "-B", *map(str, paths)], "arm-none-eabi-size"
+    ).stdout
     rows = []
     for line in listing.splitlines()[1:]:
         fields = line.split()
         if len(fields) >= 6:
-            rows.append(SectionSizes(Path(fields[5]), int(fields[0]), int(fields[1]), int(fields[2])))
+            rows.append(
+                SectionSizes(Path(fields[5]), int(fields[0]), int(fields[1]), int(fields[2]))
+            )
     return tuple(rows)
 
 
 @dataclass(frozen=True, slots=True)
 class InsnCount:
     returncode: int
-    total: int     # guest instructions executed from reset to exit
+    total: int  # guest instructions executed from reset to exit
     in_range: int  # of those, at addresses in [lo, hi)
-    output: str    # what the guest wrote through semihosting
+    output: str  # what the guest wrote through semihosting
 
 
 def build_insn_plugin(out_dir: str | Path) -> Path:
@@ -213,13 +291,31 @@ def build_insn_plugin(out_dir: str | Path) -> Path:
     out = Path(out_dir).resolve()
     out.mkdir(parents=True, exist_ok=True)
     plugin = out / "libqemu_insn_count.so"
-    _run([_tool("gcc"), "-shared", "-fPIC", "-O2", "-Wall", "-Wextra", "-Werror", "-o", str(plugin),
-          str(INSN_PLUGIN_SOURCE)], "building the QEMU instruction-count plugin")
+    _run(
+        [
+            _tool("gcc"),
+            "-shared",
+            "-fPIC",
+            "-O2",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-o",
+            str(plugin),
+            str(INSN_PLUGIN_SOURCE),
+        ],
+        "building the QEMU instruction-count plugin",
+    )
     return plugin
 
 
-def count_instructions(elf: str | Path, plugin: str | Path, timeout_s: float = 60.0,
-                       lo: int | None = None, hi: int | None = None) -> InsnCount:
+def count_instructions(
+    elf: str | Path,
+    plugin: str | Path,
+    timeout_s: float = 60.0,
+    lo: int | None = None,
+    hi: int | None = None,
+) -> InsnCount:
     """Run `elf` under the counting plugin; `lo`/`hi` select an address range (for example a
     function's symbol range from `arm-none-eabi-nm -S`, Thumb bit cleared)."""
     spec = str(Path(plugin).resolve())

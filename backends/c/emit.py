@@ -48,7 +48,9 @@ class Function:
 
 # MISRA C:2012 rule 8.7 wants an external object or function that one translation unit uses
 # to be static; these are the application's interface (docs/misra-deviations.md).
-PUBLIC_API = "/* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */"
+PUBLIC_API = (
+    "/* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */"
+)
 
 
 def runtime_dir() -> Path:
@@ -85,23 +87,47 @@ def generate(module: nodes.Module) -> tuple[str, str]:
     common = dict(version=__version__, source=Path(module.source_path).name, module=module.name)
     structs = [component_struct(comps[name], symbols, comps) for name in ordered]
     prototypes, functions = [], []
-    called = {(i.component, i.proc) for c in module.components for body in (*(p.body for p in c.procs),
-              *(loop.body for loop in c.loops)) for i in instructions(body) if isinstance(i, nodes.ProcCall)}
+    called = {
+        (i.component, i.proc)
+        for c in module.components
+        for body in (*(p.body for p in c.procs), *(loop.body for loop in c.loops))
+        for i in instructions(body)
+        if isinstance(i, nodes.ProcCall)
+    }
     instantiated = {i.component for c in module.components for i in c.instances} | {
-        i.component for i in module.instances}
+        i.component for i in module.instances
+    }
     for name in ordered:
         for function in _component_functions(comps[name], symbols, called, instantiated):
             prototypes.append((function.comment, function.signature))
             functions.append(function)
-    instance_decls = [(f"{symbols.components[i.component].c_type} {symbols.instances[i.name].c_name}",
-                       _instance_comment(i, comps[i.component])) for i in module.instances]
+    instance_decls = [
+        (
+            f"{symbols.components[i.component].c_type} {symbols.instances[i.name].c_name}",
+            _instance_comment(i, comps[i.component]),
+        )
+        for i in module.instances
+    ]
     if module.instances:
         functions.append(_module_init(module, symbols))
-    header = render("c/templates/module.h.j2", **common, guard=symbols.guard, runtime_version=runtime_version(),
-                    structs=structs, prototypes=prototypes, instances=instance_decls,
-                    module_init=symbols.init if module.instances else None)
-    source = render("c/templates/module.c.j2", **common, header=symbols.header, instances=instance_decls,
-                    functions=functions, public_api=PUBLIC_API)
+    header = render(
+        "c/templates/module.h.j2",
+        **common,
+        guard=symbols.guard,
+        runtime_version=runtime_version(),
+        structs=structs,
+        prototypes=prototypes,
+        instances=instance_decls,
+        module_init=symbols.init if module.instances else None,
+    )
+    source = render(
+        "c/templates/module.c.j2",
+        **common,
+        header=symbols.header,
+        instances=instance_decls,
+        functions=functions,
+        public_api=PUBLIC_API,
+    )
     return header, source
 
 
@@ -122,22 +148,38 @@ def dependency_order(module: nodes.Module) -> list[str]:
     return done
 
 
-def component_struct(comp: nodes.Component, symbols: sym.ModuleSymbols, comps: dict[str, nodes.Component]) -> Struct:
+def component_struct(
+    comp: nodes.Component, symbols: sym.ModuleSymbols, comps: dict[str, nodes.Component]
+) -> Struct:
     """The component's struct, each member with its comment (the cffi loader declares the same)."""
     cs = symbols.components[comp.name]
     members = []
     for f in comp.fields:
         size = f"[{f.type.size}]" if isinstance(f.type, Pool) else ""
-        members.append(Member(f"{c_type(f.type)} {cs.fields[f.name]}{size};", f"{f.kind} {f.written}"))
+        members.append(
+            Member(f"{c_type(f.type)} {cs.fields[f.name]}{size};", f"{f.kind} {f.written}")
+        )
     for inst in comp.instances:
-        members.append(Member(f"{symbols.components[inst.component].c_type} {cs.instances[inst.name].c_name};",
-                              f"INSTANCE {inst.component}{_args_text(inst, comps[inst.component])}"))
+        members.append(
+            Member(
+                f"{symbols.components[inst.component].c_type} {cs.instances[inst.name].c_name};",
+                f"INSTANCE {inst.component}{_args_text(inst, comps[inst.component])}",
+            )
+        )
     if cs.tick_period:
-        members.append(Member(f"uint32_t {sym.TICK_FIELD};",
-                              f"base ticks elapsed, modulo {cs.tick_period} (the loop schedule repeats)"))
+        members.append(
+            Member(
+                f"uint32_t {sym.TICK_FIELD};",
+                f"base ticks elapsed, modulo {cs.tick_period} (the loop schedule repeats)",
+            )
+        )
     if cs.checked:
-        members.append(Member(f"int32_t {sym.FAULT_FIELD};",
-                              "0, or the source line of the first out-of-range POOL index"))
+        members.append(
+            Member(
+                f"int32_t {sym.FAULT_FIELD};",
+                "0, or the source line of the first out-of-range POOL index",
+            )
+        )
     if cs.empty:
         members.append(Member(f"uint8_t {sym.EMPTY_FIELD};", "C has no empty struct"))
     flags = ["@EMBEDDED"] if comp.embedded else []
@@ -145,11 +187,17 @@ def component_struct(comp: nodes.Component, symbols: sym.ModuleSymbols, comps: d
         flags.append(f"base tick {_seconds(comp.base_tick_seconds)}")
     comment = f"COMPONENT {comp.name}" + (f" ({'; '.join(flags)})" if flags else "")
     width = max(len(m.decl) for m in members)  # the comments in one column
-    return Struct(comment, cs.c_type, tuple(Member(m.decl.ljust(width), m.comment) for m in members))
+    return Struct(
+        comment, cs.c_type, tuple(Member(m.decl.ljust(width), m.comment) for m in members)
+    )
 
 
-def _component_functions(comp: nodes.Component, symbols: sym.ModuleSymbols, called: set[tuple[str, str]],
-                         instantiated: set[str]) -> list[Function]:
+def _component_functions(
+    comp: nodes.Component,
+    symbols: sym.ModuleSymbols,
+    called: set[tuple[str, str]],
+    instantiated: set[str],
+) -> list[Function]:
     cs = symbols.components[comp.name]
     out = [_init(comp, symbols, instantiated)]
     for proc in comp.procs:
@@ -168,27 +216,38 @@ def _init(comp: nodes.Component, symbols: sym.ModuleSymbols, instantiated: set[s
         value = const_literal(f.init) if f.init is not None else zero_literal(f.type)
         member = cs.fields[f.name]
         if isinstance(f.type, Pool):
-            body += [f"for (int32_t k = 0; k < {f.type.size}; k++) {{",
-                     f"{INDENT}self->{member}[k] = {value};", "}"]
+            body += [
+                f"for (int32_t k = 0; k < {f.type.size}; k++) {{",
+                f"{INDENT}self->{member}[k] = {value};",
+                "}",
+            ]
         else:
             body.append(f"self->{member} = {value};")
     for inst in comp.instances:
         sub = cs.instances[inst.name]
         sub_symbols = symbols.components[inst.component]
         body.append(f"{sub_symbols.init}(&self->{sub.c_name});")
-        body += [f"self->{sub.c_name}.{sub_symbols.fields[n]} = {const_literal(v)};" for n, v in inst.args]
+        body += [
+            f"self->{sub.c_name}.{sub_symbols.fields[n]} = {const_literal(v)};"
+            for n, v in inst.args
+        ]
     if cs.tick_period:
         body.append(f"self->{sym.TICK_FIELD} = 0U;")
     if cs.checked:
         body.append(f"self->{sym.FAULT_FIELD} = 0;")
     if cs.empty:
         body.append(f"self->{sym.EMPTY_FIELD} = 0U;")
-    return Function("PARAMs to their defaults, STATE and OUTPUT to their initial values",
-                    f"void {cs.init}({cs.c_type} *self)", tuple(INDENT + line for line in body),
-                    PUBLIC_API if comp.name in instantiated else None)
+    return Function(
+        "PARAMs to their defaults, STATE and OUTPUT to their initial values",
+        f"void {cs.init}({cs.c_type} *self)",
+        tuple(INDENT + line for line in body),
+        PUBLIC_API if comp.name in instantiated else None,
+    )
 
 
-def _locals(body: nodes.Block, params: tuple[nodes.Local, ...], symbols: sym.ModuleSymbols) -> dict[str, str]:
+def _locals(
+    body: nodes.Block, params: tuple[nodes.Local, ...], symbols: sym.ModuleSymbols
+) -> dict[str, str]:
     names = [p.name for p in params]
     for i in instructions(body):
         if isinstance(i, nodes.Declare):
@@ -201,7 +260,13 @@ def _locals(body: nodes.Block, params: tuple[nodes.Local, ...], symbols: sym.Mod
 def _global_names(symbols: sym.ModuleSymbols) -> set[str]:
     names = {symbols.name, symbols.init} | {i.c_name for i in symbols.instances.values()}
     for cs in symbols.components.values():
-        names |= {cs.c_type, cs.init, cs.step, *cs.loops.values(), *(p.c_name for p in cs.procs.values())}
+        names |= {
+            cs.c_type,
+            cs.init,
+            cs.step,
+            *cs.loops.values(),
+            *(p.c_name for p in cs.procs.values()),
+        }
     return names
 
 
@@ -216,11 +281,17 @@ def proc_signature(comp: nodes.Component, proc: nodes.Proc, symbols: sym.ModuleS
     return f"{result} {ps.c_name}({', '.join(params) or 'void'})"
 
 
-def _proc(comp: nodes.Component, proc: nodes.Proc, symbols: sym.ModuleSymbols,
-          called: set[tuple[str, str]]) -> Function:
+def _proc(
+    comp: nodes.Component,
+    proc: nodes.Proc,
+    symbols: sym.ModuleSymbols,
+    called: set[tuple[str, str]],
+) -> Function:
     cs = symbols.components[comp.name]
     local_names = _locals(proc.body, proc.params, symbols)
-    writer = BodyWriter(symbols, cs, local_names, proc.body, cs.checked and not comp.embedded, proc.params)
+    writer = BodyWriter(
+        symbols, cs, local_names, proc.body, cs.checked and not comp.embedded, proc.params
+    )
     body = proc.body.body
     if proc.result is None and body and isinstance(body[-1], nodes.Return):
         body = body[:-1]  # the closing brace returns
@@ -230,20 +301,28 @@ def _proc(comp: nodes.Component, proc: nodes.Proc, symbols: sym.ModuleSymbols,
     generic = f"<{', '.join(proc.unit_vars)}>" if proc.unit_vars else ""
     shown = ", ".join(f"{p.name}: {p.type}" for p in proc.params)
     arrow = f" -> {proc.result}" if proc.result is not None else ""
-    return Function(f"PROC {proc.name}{generic}({shown}){arrow}",
-                    proc_signature(comp, proc, symbols), tuple(lines),
-                    PUBLIC_API if (comp.name, proc.name) in called else None)
+    return Function(
+        f"PROC {proc.name}{generic}({shown}){arrow}",
+        proc_signature(comp, proc, symbols),
+        tuple(lines),
+        PUBLIC_API if (comp.name, proc.name) in called else None,
+    )
 
 
-def _uses_self(body: nodes.Block, cs: sym.ComponentSymbols, symbols: sym.ModuleSymbols,
-               comp: nodes.Component) -> bool:
+def _uses_self(
+    body: nodes.Block, cs: sym.ComponentSymbols, symbols: sym.ModuleSymbols, comp: nodes.Component
+) -> bool:
     if sym.has_checked_access(comp, body):
         return True
     for i in instructions(body):
         if any(isinstance(op, nodes.FieldRef) for op in operands(i)):
             return True
         match i:
-            case nodes.Copy(dest=nodes.FieldRef()) | nodes.Store(pool=nodes.FieldRef()) | nodes.Load(pool=nodes.FieldRef()):
+            case (
+                nodes.Copy(dest=nodes.FieldRef())
+                | nodes.Store(pool=nodes.FieldRef())
+                | nodes.Load(pool=nodes.FieldRef())
+            ):
                 return True
             case nodes.ProcCall(component=c, proc=p) if symbols.components[c].procs[p].takes_self:
                 return True
@@ -261,8 +340,12 @@ def _loop(comp: nodes.Component, loop: nodes.Loop, symbols: sym.ModuleSymbols) -
     lines = writer.finish()
     every = f", every {loop.every} base ticks" if loop.every > 1 else ", every base tick"
     every = every if cs.tick_period else ""
-    return Function(f"LOOP {loop.name} PERIOD {_seconds(loop.period_seconds)}{every}",
-                    f"void {cs.loops[loop.name]}({cs.c_type} *self)", tuple(lines), PUBLIC_API)
+    return Function(
+        f"LOOP {loop.name} PERIOD {_seconds(loop.period_seconds)}{every}",
+        f"void {cs.loops[loop.name]}({cs.c_type} *self)",
+        tuple(lines),
+        PUBLIC_API,
+    )
 
 
 def _step(comp: nodes.Component, cs: sym.ComponentSymbols) -> Function:
@@ -275,8 +358,11 @@ def _step(comp: nodes.Component, cs: sym.ComponentSymbols) -> Function:
             body += [f"if ((self->{sym.TICK_FIELD} % {loop.every}U) == 0U) {{", INDENT + call, "}"]
     if cs.tick_period:
         body.append(f"self->{sym.TICK_FIELD} = (self->{sym.TICK_FIELD} + 1U) % {cs.tick_period}U;")
-    return Function("one base tick: every loop due at this tick, in order of increasing period",
-                    f"void {cs.step}({cs.c_type} *self)", tuple(INDENT + line for line in body))
+    return Function(
+        "one base tick: every loop due at this tick, in order of increasing period",
+        f"void {cs.step}({cs.c_type} *self)",
+        tuple(INDENT + line for line in body),
+    )
 
 
 def _module_init(module: nodes.Module, symbols: sym.ModuleSymbols) -> Function:
@@ -286,8 +372,11 @@ def _module_init(module: nodes.Module, symbols: sym.ModuleSymbols) -> Function:
         cs = symbols.components[inst.component]
         body.append(f"{cs.init}(&{c_name});")
         body += [f"{c_name}.{cs.fields[n]} = {const_literal(v)};" for n, v in inst.args]
-    return Function("the module-level INSTANCEs, with their PARAM arguments", f"void {symbols.init}(void)",
-                    tuple(INDENT + line for line in body))
+    return Function(
+        "the module-level INSTANCEs, with their PARAM arguments",
+        f"void {symbols.init}(void)",
+        tuple(INDENT + line for line in body),
+    )
 
 
 def _instance_comment(inst: nodes.Instance, component: nodes.Component) -> str:

@@ -42,11 +42,21 @@ def _binop(op: str, t, result_type, a, b) -> Value | None:
     if op in compare:
         return compare[op]
     if isinstance(t, Int):
-        return {"add": lambda: wrap_i32(a + b), "sub": lambda: wrap_i32(a - b), "mul": lambda: wrap_i32(a * b),
-                "div": lambda: floor_div_i32(a, b), "mod": lambda: floor_mod_i32(a, b)}[op]()
+        return {
+            "add": lambda: wrap_i32(a + b),
+            "sub": lambda: wrap_i32(a - b),
+            "mul": lambda: wrap_i32(a * b),
+            "div": lambda: floor_div_i32(a, b),
+            "mod": lambda: floor_mod_i32(a, b),
+        }[op]()
     if isinstance(t, Bool) or op not in ("add", "sub", "mul", "div"):
         return None
-    exact = {"add": lambda: a + b, "sub": lambda: a - b, "mul": lambda: a * b, "div": lambda: float_div(a, b)}
+    exact = {
+        "add": lambda: a + b,
+        "sub": lambda: a - b,
+        "mul": lambda: a * b,
+        "div": lambda: float_div(a, b),
+    }
     try:
         return _round(exact[op](), result_type)
     except OverflowError:  # binary64 overflow: IEEE gives an infinity

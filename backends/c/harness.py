@@ -22,9 +22,26 @@ from aerolang.ir.types import Bool, Float, Int, Pool
 from aerolang.ir.walk import instructions
 
 CALM_FRACTION = 0.8
-SPECIAL_F32 = (0x00000000, 0x80000000, 0x7F800000, 0xFF800000, 0x7FC00000, 0x7F7FFFFF, 0x00000001, 0x80800000)
-SPECIAL_F64 = (0x0, 0x8000000000000000, 0x7FF0000000000000, 0xFFF0000000000000, 0x7FF8000000000000,
-               0x7FEFFFFFFFFFFFFF, 0x1, 0x8010000000000000)
+SPECIAL_F32 = (
+    0x00000000,
+    0x80000000,
+    0x7F800000,
+    0xFF800000,
+    0x7FC00000,
+    0x7F7FFFFF,
+    0x00000001,
+    0x80800000,
+)
+SPECIAL_F64 = (
+    0x0,
+    0x8000000000000000,
+    0x7FF0000000000000,
+    0xFFF0000000000000,
+    0x7FF8000000000000,
+    0x7FEFFFFFFFFFFFFF,
+    0x1,
+    0x8010000000000000,
+)
 
 
 @dataclass(frozen=True, slots=True)
@@ -62,7 +79,9 @@ class Subject:
     @property
     def tokens(self) -> tuple[nodes.Scalar, ...]:
         """The type of each token of a trace line: PROC results, then the traced fields."""
-        return tuple(d.result for d in self.procs if d.result is not None) + tuple(v.type for v in self.traced)
+        return tuple(d.result for d in self.procs if d.result is not None) + tuple(
+            v.type for v in self.traced
+        )
 
 
 class Xorshift32:
@@ -124,13 +143,30 @@ def subjects(module: nodes.Module) -> list[Subject]:
     for k, (name, instance) in enumerate(chosen):
         comp = comps[name]
         bounds = _loop_bounds(comp)
-        inputs = tuple(Value(v.c_path, v.py_path, v.type, v.py_path[-1] in {py.names[name][b] for b in bounds
-                                                                         if b in _field_names(comp)})
-                       for v in _values(comp, comps, symbols, py, ("INPUT",), recurse=False))
+        inputs = tuple(
+            Value(
+                v.c_path,
+                v.py_path,
+                v.type,
+                v.py_path[-1] in {py.names[name][b] for b in bounds if b in _field_names(comp)},
+            )
+            for v in _values(comp, comps, symbols, py, ("INPUT",), recurse=False)
+        )
         traced = tuple(_values(comp, comps, symbols, py, ("OUTPUT", "STATE"), recurse=True))
-        procs = () if comp.loops else tuple(
-            ProcDrive(p.name, py.names[name][p.name], tuple(q.type for q in p.params),
-                      tuple(q.name in bounds for q in p.params), p.result) for p in comp.procs)
+        procs = (
+            ()
+            if comp.loops
+            else tuple(
+                ProcDrive(
+                    p.name,
+                    py.names[name][p.name],
+                    tuple(q.type for q in p.params),
+                    tuple(q.name in bounds for q in p.params),
+                    p.result,
+                )
+                for p in comp.procs
+            )
+        )
         seed = 0x9E3779B9 ^ (0x85EBCA6B * (k + 1)) & 0xFFFFFFFF
         found.append(Subject(name, instance, seed, inputs, traced, procs))
     return found
@@ -147,7 +183,9 @@ def _loop_bounds(comp: nodes.Component) -> set[str]:
     for body in [p.body for p in comp.procs] + [loop.body for loop in comp.loops]:
         for i in instructions(body):
             if isinstance(i, nodes.For):
-                ops = [i.start, i.stop] + [op for j in instructions(i.bounds_block) for op in operands(j)]
+                ops = [i.start, i.stop] + [
+                    op for j in instructions(i.bounds_block) for op in operands(j)
+                ]
                 names |= {op.name for op in ops if isinstance(op, (nodes.Local, nodes.FieldRef))}
     return names
 
@@ -167,11 +205,20 @@ def _values(comp, comps, symbols, py, kinds, recurse, c_prefix="", py_prefix=())
             yield Value(c_name, py_name, f.type)
     if recurse:
         for inst in comp.instances:
-            yield from _values(comps[inst.component], comps, symbols, py, kinds, True,
-                               f"{c_prefix}{cs.instances[inst.name].c_name}.", py_prefix + (names[inst.name],))
+            yield from _values(
+                comps[inst.component],
+                comps,
+                symbols,
+                py,
+                kinds,
+                True,
+                f"{c_prefix}{cs.instances[inst.name].c_name}.",
+                py_prefix + (names[inst.name],),
+            )
 
 
 # --- Python side (Python backend or cffi objects) -------------------------------------------
+
 
 def token(value, t: nodes.Scalar) -> str:
     if isinstance(t, Bool):
@@ -237,6 +284,7 @@ def canonical(line: str, subject: Subject) -> str:
 
 # --- the C harness main ----------------------------------------------------------------------
 
+
 def harness_main(module: nodes.Module, chosen: list[Subject], steps: int) -> str:
     """C source of a `main` that runs every subject for `steps` steps and writes its trace
     through semihost_write (bare metal) or the host shim; no stdio, no heap."""
@@ -267,7 +315,7 @@ def harness_main(module: nodes.Module, chosen: list[Subject], steps: int) -> str
             body.append(f"        {_printer(v.type, f'{target}.{v.c_path}')};")
         body.append("        put_char('\\n');")
         body.append("    }")
-        body.append("    put_text(\"end\\n\");")
+        body.append('    put_text("end\\n");')
     out.append("\nint main(void)\n{\n    uint32_t step;")
     if not chosen:
         out.append("    (void)step;")
@@ -289,7 +337,9 @@ def _proc_calls(s: Subject, cs: sym.ComponentSymbols, target: str) -> list[str]:
             lines.append(f"            const {c_type(t)} a{j} = {_generator(t, small)};")
             args.append(f"a{j}")
         call = f"{ps.c_name}({', '.join(args)})"
-        lines.append(f"            {_printer(drive.result, call) if drive.result is not None else call};")
+        lines.append(
+            f"            {_printer(drive.result, call) if drive.result is not None else call};"
+        )
         lines.append("        }")
     return lines
 
@@ -303,8 +353,12 @@ def _generator(t: nodes.Scalar, small: bool = False) -> str:
 
 
 def _printer(t: nodes.Scalar, expr: str) -> str:
-    return {"bool": f"put_bool({expr})", "int32_t": f"put_i32({expr})", "float32_t": f"put_f32({expr})",
-            "float64_t": f"put_f64({expr})"}[c_type(t)]
+    return {
+        "bool": f"put_bool({expr})",
+        "int32_t": f"put_i32({expr})",
+        "float32_t": f"put_f32({expr})",
+        "float64_t": f"put_f64({expr})",
+    }[c_type(t)]
 
 
 HARNESS_PRELUDE = r"""/* Back-to-back harness generated by aerolang.backends.c.harness: drives the generated code

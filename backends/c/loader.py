@@ -63,21 +63,37 @@ def load(path: str | Path, opt: str = "-O2", cache_dir: str | Path | None = None
         raise CLoadError(f"cannot read {path}: {err.strerror}") from None
     result = compile_source(data, str(path), "c")
     if not result.ok:
-        text = "\n".join(render_text(d, result.source) for d in result.diagnostics.sorted() if d.severity == "error")
+        text = "\n".join(
+            render_text(d, result.source)
+            for d in result.diagnostics.sorted()
+            if d.severity == "error"
+        )
         raise CLoadError(f"{path} has errors:\n{text}")
     return load_module(result.module, opt, cache_dir)
 
 
-def load_module(module: nodes.Module, opt: str = "-O2", cache_dir: str | Path | None = None) -> CModule:
+def load_module(
+    module: nodes.Module, opt: str = "-O2", cache_dir: str | Path | None = None
+) -> CModule:
     if opt not in OPT_LEVELS:
-        raise CLoadError(f"unknown optimisation level {opt!r}; choose one of {', '.join(OPT_LEVELS)}")
+        raise CLoadError(
+            f"unknown optimisation level {opt!r}; choose one of {', '.join(OPT_LEVELS)}"
+        )
     header, source = emit.generate(module)
     runtime = {name: (emit.runtime_dir() / name).read_bytes() for name in emit.RUNTIME_FILES}
     cdef = _cdef(module)
     key = hashlib.sha256()
-    for part in (header.encode(), source.encode(), cdef.encode(), opt.encode(), " ".join(CFLAGS).encode(),
-                 cffi.__version__.encode(), sys.version.encode(), _gcc_version().encode(),
-                 *(runtime[n] for n in sorted(runtime))):
+    for part in (
+        header.encode(),
+        source.encode(),
+        cdef.encode(),
+        opt.encode(),
+        " ".join(CFLAGS).encode(),
+        cffi.__version__.encode(),
+        sys.version.encode(),
+        _gcc_version().encode(),
+        *(runtime[n] for n in sorted(runtime)),
+    ):
         key.update(part)
         key.update(b"\0")
     digest = key.hexdigest()[:24]
@@ -93,7 +109,9 @@ def load_module(module: nodes.Module, opt: str = "-O2", cache_dir: str | Path | 
 @cache
 def _gcc_version() -> str:
     try:
-        return subprocess.run(["gcc", "--version"], capture_output=True, text=True, check=True).stdout
+        return subprocess.run(
+            ["gcc", "--version"], capture_output=True, text=True, check=True
+        ).stdout
     except (OSError, subprocess.CalledProcessError) as err:
         raise CLoadError(f"the host C compiler gcc is not usable: {err}") from None
 
@@ -108,9 +126,14 @@ def _build(module, header, source, runtime, cdef, ext_name, opt, cache: Path, ta
             (work / name).write_bytes(data)
         ffi = cffi.FFI()
         ffi.cdef(cdef)
-        ffi.set_source(ext_name, f'#include "{module.name}.h"',
-                       sources=[str(work / f"{module.name}.c"), str(work / "aero_math.c")],
-                       include_dirs=[str(work)], extra_compile_args=[*CFLAGS, opt], libraries=["m"])
+        ffi.set_source(
+            ext_name,
+            f'#include "{module.name}.h"',
+            sources=[str(work / f"{module.name}.c"), str(work / "aero_math.c")],
+            include_dirs=[str(work)],
+            extra_compile_args=[*CFLAGS, opt],
+            libraries=["m"],
+        )
         try:
             built = Path(ffi.compile(tmpdir=str(work), verbose=False))
         except Exception as err:  # distutils/setuptools raise their own CompileError types
@@ -144,7 +167,11 @@ def _cdef(module: nodes.Module) -> str:
     lines = [CDEF_TYPES]
     for name in emit.dependency_order(module):
         struct = emit.component_struct(comps[name], symbols, comps)  # the header's own layout
-        lines += ["typedef struct {", *(f"    {m.decl.rstrip()}" for m in struct.members), f"}} {struct.name};"]
+        lines += [
+            "typedef struct {",
+            *(f"    {m.decl.rstrip()}" for m in struct.members),
+            f"}} {struct.name};",
+        ]
     for name in emit.dependency_order(module):
         comp, cs = comps[name], symbols.components[name]
         lines.append(f"void {cs.init}({cs.c_type} *self);")
@@ -154,7 +181,9 @@ def _cdef(module: nodes.Module) -> str:
         for proc in comp.procs:
             lines.append(emit.proc_signature(comp, proc, symbols) + ";")
     for inst in module.instances:
-        lines.append(f"extern {symbols.components[inst.component].c_type} {symbols.instances[inst.name].c_name};")
+        lines.append(
+            f"extern {symbols.components[inst.component].c_type} {symbols.instances[inst.name].c_name};"
+        )
     if module.instances:
         lines.append(f"void {symbols.init}(void);")
     return "\n".join(lines) + "\n"
@@ -171,8 +200,10 @@ class PoolView:
 
     def _check(self, index) -> int:
         if index.__class__ is not int or not 0 <= index < self._size:
-            raise PoolIndexError(f"index {index!r} is outside POOL '{self._name}' "
-                                 f"(valid indices 0..{self._size - 1}, length {self._size})")
+            raise PoolIndexError(
+                f"index {index!r} is outside POOL '{self._name}' "
+                f"(valid indices 0..{self._size - 1}, length {self._size})"
+            )
         return index
 
     def __len__(self) -> int:
@@ -222,9 +253,15 @@ def _fault_sites(module: nodes.Module) -> dict[tuple[str, int], list[str]]:
             continue
         for body in [p.body for p in comp.procs] + [loop.body for loop in comp.loops]:
             for i in instructions(body):
-                if isinstance(i, (nodes.Load, nodes.Store)) and not isinstance(i.index, nodes.Const):
+                if isinstance(i, (nodes.Load, nodes.Store)) and not isinstance(
+                    i.index, nodes.Const
+                ):
                     names = sites.setdefault((comp.name, i.span.line), [])
-                    pool = ".".join((*i.pool.path, i.pool.name)) if isinstance(i.pool, nodes.FieldRef) else i.pool.name
+                    pool = (
+                        ".".join((*i.pool.path, i.pool.name))
+                        if isinstance(i.pool, nodes.FieldRef)
+                        else i.pool.name
+                    )
                     if pool not in names:
                         names.append(pool)
     return sites
@@ -248,8 +285,10 @@ def _component_class(comp, comps, symbols, py, loaded: CModule, faults) -> type:
             if line:
                 target.aero_fault = 0
                 pools = " or ".join(f"'{p}'" for p in faults.get((comp_name, line), ["?"]))
-                raise PoolIndexError(f"{source}:{line}: index outside POOL {pools} (the C code used the "
-                                     "nearest element)")
+                raise PoolIndexError(
+                    f"{source}:{line}: index outside POOL {pools} (the C code used the "
+                    "nearest element)"
+                )
 
     def make_init():
         params = [f for f in comp.fields if f.kind == "PARAM"]
@@ -257,7 +296,9 @@ def _component_class(comp, comps, symbols, py, loaded: CModule, faults) -> type:
         def __init__(self, **kwargs):
             unknown = set(kwargs) - {names[f.name] for f in params}
             if unknown:
-                raise TypeError(f"{names.class_name}() got unexpected keyword arguments {sorted(unknown)}")
+                raise TypeError(
+                    f"{names.class_name}() got unexpected keyword arguments {sorted(unknown)}"
+                )
             object.__setattr__(self, "_owner", ffi.new(f"{cs.c_type} *"))
             object.__setattr__(self, "_ptr", self._owner)
             getattr(lib, cs.init)(self._ptr)
@@ -265,12 +306,18 @@ def _component_class(comp, comps, symbols, py, loaded: CModule, faults) -> type:
                 if names[f.name] in kwargs:
                     setattr(self, names[f.name], kwargs[names[f.name]])
                 elif f.init is None:
-                    raise TypeError(f"{names.class_name}() missing keyword argument {names[f.name]!r} (a PARAM "
-                                    "without default)")
+                    raise TypeError(
+                        f"{names.class_name}() missing keyword argument {names[f.name]!r} (a PARAM "
+                        "without default)"
+                    )
+
         return __init__
 
-    namespace: dict = {"__slots__": ("_owner", "_ptr"), "__init__": make_init(),
-                       "__doc__": f"COMPONENT {comp.name} of {loaded.module.name}, compiled C loaded through cffi."}
+    namespace: dict = {
+        "__slots__": ("_owner", "_ptr"),
+        "__init__": make_init(),
+        "__doc__": f"COMPONENT {comp.name} of {loaded.module.name}, compiled C loaded through cffi.",
+    }
 
     @classmethod
     def _wrap(cls, pointer):
@@ -283,15 +330,18 @@ def _component_class(comp, comps, symbols, py, loaded: CModule, faults) -> type:
     for f in comp.fields:
         namespace[names[f.name]] = _field_property(f, cs.fields[f.name])
     for inst in comp.instances:
-        namespace[names[inst.name]] = _instance_property(inst, cs.instances[inst.name].c_name, loaded)
+        namespace[names[inst.name]] = _instance_property(
+            inst, cs.instances[inst.name].c_name, loaded
+        )
     check = raise_faults if checked_paths else None  # @EMBEDDED code records no faults
     for loop in comp.loops:
         namespace[names.loops[loop.name]] = _method(getattr(lib, cs.loops[loop.name]), check)
     if comp.loops:
         namespace["step"] = _method(getattr(lib, cs.step), check)
     for proc in comp.procs:
-        namespace[names[proc.name]] = _proc_method(getattr(lib, cs.procs[proc.name].c_name),
-                                                   cs.procs[proc.name].takes_self, check)
+        namespace[names[proc.name]] = _proc_method(
+            getattr(lib, cs.procs[proc.name].c_name), cs.procs[proc.name].takes_self, check
+        )
     return type(names.class_name, (), namespace)
 
 
@@ -300,13 +350,16 @@ def _checked_paths(comp, comps, symbols, prefix=()) -> list[tuple[tuple[str, ...
     cs = symbols.components[comp.name]
     found = [(prefix, comp.name)] if cs.checked else []
     for inst in comp.instances:
-        found += _checked_paths(comps[inst.component], comps, symbols, prefix + (cs.instances[inst.name].c_name,))
+        found += _checked_paths(
+            comps[inst.component], comps, symbols, prefix + (cs.instances[inst.name].c_name,)
+        )
     return found
 
 
 def _instance_property(inst: nodes.Instance, member: str, loaded: CModule) -> property:
     def get(self):
         return loaded._classes[inst.component]._wrap(loaded.ffi.addressof(self._ptr[0], member))
+
     return property(get, doc=f"INSTANCE {inst.name}: {inst.component}")
 
 
@@ -320,10 +373,13 @@ def _field_property(f: nodes.Field, member: str) -> property:
         def set_pool(self, values):
             values = list(values)
             if len(values) != size:
-                raise ValueError(f"POOL '{f.name}' holds {size} elements, but {len(values)} values were given")
+                raise ValueError(
+                    f"POOL '{f.name}' holds {size} elements, but {len(values)} values were given"
+                )
             array = getattr(self._ptr, member)
             for k, v in enumerate(values):
                 array[k] = v
+
         return property(get_pool, set_pool, doc=f"{f.kind} {f.written}")
 
     def get(self):
@@ -331,18 +387,22 @@ def _field_property(f: nodes.Field, member: str) -> property:
 
     def set_(self, value):
         setattr(self._ptr, member, value)
+
     return property(get, set_, doc=f"{f.kind} {f.written}")
 
 
 def _method(function, raise_faults):
     if raise_faults is None:
+
         def method(self):
             function(self._ptr)
+
         return method
 
     def checked_method(self):
         function(self._ptr)
         raise_faults(self._ptr)
+
     return checked_method
 
 
@@ -352,4 +412,5 @@ def _proc_method(function, takes_self: bool, raise_faults):
         if raise_faults is not None:
             raise_faults(self._ptr)
         return result
+
     return method

@@ -14,7 +14,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 ADDONS = Path("/usr/lib/x86_64-linux-gnu/cppcheck/addons")
-FINDING = re.compile(r"^(?P<file>[^:\n]+):(?P<line>\d+):\d+: \w+: .*?\[(?P<id>[\w.-]+)\]$", re.MULTILINE)
+FINDING = re.compile(
+    r"^(?P<file>[^:\n]+):(?P<line>\d+):\d+: \w+: .*?\[(?P<id>[\w.-]+)\]$", re.MULTILINE
+)
 
 
 class MisraToolError(RuntimeError):
@@ -29,11 +31,15 @@ class Finding:
 
 
 def _rule_ids_file(work: Path) -> Path:
-    script = (f"import sys; sys.path.insert(0, {str(ADDONS)!r}); import misra; "
-              "print(' '.join(list(misra.getAddonRules()) + list(misra.getCppcheckRules())))")
+    script = (
+        f"import sys; sys.path.insert(0, {str(ADDONS)!r}); import misra; "
+        "print(' '.join(list(misra.getAddonRules()) + list(misra.getCppcheckRules())))"
+    )
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
     if done.returncode != 0:
-        raise MisraToolError(f"cannot read the MISRA addon's rule list from {ADDONS}: {done.stderr.strip()}")
+        raise MisraToolError(
+            f"cannot read the MISRA addon's rule list from {ADDONS}: {done.stderr.strip()}"
+        )
     lines = ["Appendix A Summary of guidelines"]
     for rule in sorted(set(done.stdout.split()), key=lambda r: tuple(int(p) for p in r.split("."))):
         lines += [f"Rule {rule}", f"MISRA C 2012 rule {rule}"]
@@ -48,12 +54,23 @@ def check(sources: list[Path], include_dirs: list[Path], work: Path) -> list[Fin
         raise MisraToolError("cppcheck not found; install it with `make toolchain`")
     work.mkdir(parents=True, exist_ok=True)
     config = work / "misra.json"
-    config.write_text(json.dumps({"script": "misra.py", "args": [f"--rule-texts={_rule_ids_file(work)}"]}))
+    config.write_text(
+        json.dumps({"script": "misra.py", "args": [f"--rule-texts={_rule_ids_file(work)}"]})
+    )
     build = work / "cppcheck-build"
     build.mkdir(exist_ok=True)
-    cmd = ["cppcheck", "-q", "--inline-suppr", "--error-exitcode=1", f"--addon={config}", "--std=c99",
-           "--platform=arm32-wchar_t2", f"--cppcheck-build-dir={build}",
-           *(f"-I{d}" for d in include_dirs), *map(str, sources)]
+    cmd = [
+        "cppcheck",
+        "-q",
+        "--inline-suppr",
+        "--error-exitcode=1",
+        f"--addon={config}",
+        "--std=c99",
+        "--platform=arm32-wchar_t2",
+        f"--cppcheck-build-dir={build}",
+        *(f"-I{d}" for d in include_dirs),
+        *map(str, sources),
+    ]
     done = subprocess.run(cmd, capture_output=True, text=True, cwd=work)
     findings = [Finding(m["file"], int(m["line"]), m["id"]) for m in FINDING.finditer(done.stderr)]
     if done.returncode != 0 and not findings:

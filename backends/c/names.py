@@ -9,36 +9,281 @@ a prefix or trailing underscores until the name is unique.
 
 import re
 
-C_KEYWORDS = frozenset("""
-    auto break case char const continue default do double else enum extern float for goto if
-    inline int long register restrict return short signed sizeof static struct switch typedef
-    union unsigned void volatile while _Bool _Complex _Imaginary _Alignas _Alignof _Atomic
-    _Generic _Noreturn _Static_assert _Thread_local
-""".split())
+C_KEYWORDS = frozenset(
+    [
+        "auto",
+        "break",
+        "case",
+        "char",
+        "const",
+        "continue",
+        "default",
+        "do",
+        "double",
+        "else",
+        "enum",
+        "extern",
+        "float",
+        "for",
+        "goto",
+        "if",
+        "inline",
+        "int",
+        "long",
+        "register",
+        "restrict",
+        "return",
+        "short",
+        "signed",
+        "sizeof",
+        "static",
+        "struct",
+        "switch",
+        "typedef",
+        "union",
+        "unsigned",
+        "void",
+        "volatile",
+        "while",
+        "_Bool",
+        "_Complex",
+        "_Imaginary",
+        "_Alignas",
+        "_Alignof",
+        "_Atomic",
+        "_Generic",
+        "_Noreturn",
+        "_Static_assert",
+        "_Thread_local",
+    ]
+)
 
 # Names defined by <stdint.h>, <stdbool.h>, <float.h>, <math.h> and <stddef.h> that are not
 # caught by the patterns below; a local with one of them would shadow or hit a macro.
-HEADER_NAMES = frozenset("""
-    bool true false NULL offsetof size_t ptrdiff_t wchar_t errno
-    acos acosf acosh acoshf acoshl acosl asin asinf asinh asinhf asinhl asinl atan atan2 atan2f
-    atan2l atanf atanh atanhf atanhl atanl cbrt cbrtf cbrtl ceil ceilf ceill copysign copysignf
-    copysignl cos cosf cosh coshf coshl cosl erf erfc erfcf erfcl erff erfl exp exp2 exp2f exp2l
-    expf expl expm1 expm1f expm1l fabs fabsf fabsl fdim fdimf fdiml floor floorf floorl fma fmaf
-    fmal fmax fmaxf fmaxl fmin fminf fminl fmod fmodf fmodl fpclassify frexp frexpf frexpl hypot
-    hypotf hypotl ilogb ilogbf ilogbl isfinite isgreater isgreaterequal isinf isless islessequal
-    islessgreater isnan isnormal isunordered ldexp ldexpf ldexpl lgamma lgammaf lgammal llrint
-    llrintf llrintl llround llroundf llroundl log log10 log10f log10l log1p log1pf log1pl log2
-    log2f log2l logb logbf logbl logf logl lrint lrintf lrintl lround lroundf lroundl modf modff
-    modfl nan nanf nanl nearbyint nearbyintf nearbyintl nextafter nextafterf nextafterl
-    nexttoward nexttowardf nexttowardl pow powf powl remainder remainderf remainderl remquo
-    remquof remquol rint rintf rintl round roundf roundl scalbln scalblnf scalblnl scalbn
-    scalbnf scalbnl signbit sin sinf sinh sinhf sinhl sinl sqrt sqrtf sqrtl tan tanf tanh tanhf
-    tanhl tanl tgamma tgammaf tgammal trunc truncf truncl float_t double_t
-    HUGE_VAL HUGE_VALF HUGE_VALL INFINITY NAN math_errhandling MATH_ERRNO MATH_ERREXCEPT
-    FP_INFINITE FP_NAN FP_NORMAL FP_SUBNORMAL FP_ZERO FP_FAST_FMA FP_FAST_FMAF FP_FAST_FMAL
-    FP_ILOGB0 FP_ILOGBNAN FLT_RADIX FLT_ROUNDS FLT_EVAL_METHOD DECIMAL_DIG
-    float32_t float64_t self main
-""".split())
+HEADER_NAMES = frozenset(
+    [
+        "bool",
+        "true",
+        "false",
+        "NULL",
+        "offsetof",
+        "size_t",
+        "ptrdiff_t",
+        "wchar_t",
+        "errno",
+        "acos",
+        "acosf",
+        "acosh",
+        "acoshf",
+        "acoshl",
+        "acosl",
+        "asin",
+        "asinf",
+        "asinh",
+        "asinhf",
+        "asinhl",
+        "asinl",
+        "atan",
+        "atan2",
+        "atan2f",
+        "atan2l",
+        "atanf",
+        "atanh",
+        "atanhf",
+        "atanhl",
+        "atanl",
+        "cbrt",
+        "cbrtf",
+        "cbrtl",
+        "ceil",
+        "ceilf",
+        "ceill",
+        "copysign",
+        "copysignf",
+        "copysignl",
+        "cos",
+        "cosf",
+        "cosh",
+        "coshf",
+        "coshl",
+        "cosl",
+        "erf",
+        "erfc",
+        "erfcf",
+        "erfcl",
+        "erff",
+        "erfl",
+        "exp",
+        "exp2",
+        "exp2f",
+        "exp2l",
+        "expf",
+        "expl",
+        "expm1",
+        "expm1f",
+        "expm1l",
+        "fabs",
+        "fabsf",
+        "fabsl",
+        "fdim",
+        "fdimf",
+        "fdiml",
+        "floor",
+        "floorf",
+        "floorl",
+        "fma",
+        "fmaf",
+        "fmal",
+        "fmax",
+        "fmaxf",
+        "fmaxl",
+        "fmin",
+        "fminf",
+        "fminl",
+        "fmod",
+        "fmodf",
+        "fmodl",
+        "fpclassify",
+        "frexp",
+        "frexpf",
+        "frexpl",
+        "hypot",
+        "hypotf",
+        "hypotl",
+        "ilogb",
+        "ilogbf",
+        "ilogbl",
+        "isfinite",
+        "isgreater",
+        "isgreaterequal",
+        "isinf",
+        "isless",
+        "islessequal",
+        "islessgreater",
+        "isnan",
+        "isnormal",
+        "isunordered",
+        "ldexp",
+        "ldexpf",
+        "ldexpl",
+        "lgamma",
+        "lgammaf",
+        "lgammal",
+        "llrint",
+        "llrintf",
+        "llrintl",
+        "llround",
+        "llroundf",
+        "llroundl",
+        "log",
+        "log10",
+        "log10f",
+        "log10l",
+        "log1p",
+        "log1pf",
+        "log1pl",
+        "log2",
+        "log2f",
+        "log2l",
+        "logb",
+        "logbf",
+        "logbl",
+        "logf",
+        "logl",
+        "lrint",
+        "lrintf",
+        "lrintl",
+        "lround",
+        "lroundf",
+        "lroundl",
+        "modf",
+        "modff",
+        "modfl",
+        "nan",
+        "nanf",
+        "nanl",
+        "nearbyint",
+        "nearbyintf",
+        "nearbyintl",
+        "nextafter",
+        "nextafterf",
+        "nextafterl",
+        "nexttoward",
+        "nexttowardf",
+        "nexttowardl",
+        "pow",
+        "powf",
+        "powl",
+        "remainder",
+        "remainderf",
+        "remainderl",
+        "remquo",
+        "remquof",
+        "remquol",
+        "rint",
+        "rintf",
+        "rintl",
+        "round",
+        "roundf",
+        "roundl",
+        "scalbln",
+        "scalblnf",
+        "scalblnl",
+        "scalbn",
+        "scalbnf",
+        "scalbnl",
+        "signbit",
+        "sin",
+        "sinf",
+        "sinh",
+        "sinhf",
+        "sinhl",
+        "sinl",
+        "sqrt",
+        "sqrtf",
+        "sqrtl",
+        "tan",
+        "tanf",
+        "tanh",
+        "tanhf",
+        "tanhl",
+        "tanl",
+        "tgamma",
+        "tgammaf",
+        "tgammal",
+        "trunc",
+        "truncf",
+        "truncl",
+        "float_t",
+        "double_t",
+        "HUGE_VAL",
+        "HUGE_VALF",
+        "HUGE_VALL",
+        "INFINITY",
+        "NAN",
+        "math_errhandling",
+        "MATH_ERRNO",
+        "MATH_ERREXCEPT",
+        "FP_INFINITE",
+        "FP_NAN",
+        "FP_NORMAL",
+        "FP_SUBNORMAL",
+        "FP_ZERO",
+        "FP_FAST_FMA",
+        "FP_FAST_FMAF",
+        "FP_FAST_FMAL",
+        "FP_ILOGB0",
+        "FP_ILOGBNAN",
+        "FLT_RADIX",
+        "FLT_ROUNDS",
+        "FLT_EVAL_METHOD",
+        "DECIMAL_DIG",
+        "float32_t",
+        "float64_t",
+        "self",
+        "main",
+    ]
+)
 
 TEMP_PATTERN = re.compile(r"t[0-9]+")  # the generated temporaries
 # Whole names matching these are reserved; a trailing underscore frees them.
@@ -60,12 +305,17 @@ MEMBER_FREE = frozenset({"self", "main"})
 def is_reserved(name: str, member: bool = False) -> bool:
     if member and (name in MEMBER_FREE or TEMP_PATTERN.fullmatch(name)):
         return False
-    return (name in C_KEYWORDS or name in HEADER_NAMES or name.startswith(RESERVED_PREFIXES)
-            or any(p.fullmatch(name) for p in RESERVED_PATTERNS))
+    return (
+        name in C_KEYWORDS
+        or name in HEADER_NAMES
+        or name.startswith(RESERVED_PREFIXES)
+        or any(p.fullmatch(name) for p in RESERVED_PATTERNS)
+    )
 
 
-def mangle_all(names: list[str], outer: set[str] | frozenset[str] = frozenset(),
-               member: bool = False) -> dict[str, str]:
+def mangle_all(
+    names: list[str], outer: set[str] | frozenset[str] = frozenset(), member: bool = False
+) -> dict[str, str]:
     """A collision-free C spelling for each distinct source name of one scope; `outer` holds
     the names already used there (generated globals, the scope's other names)."""
     sources = set(names)
@@ -75,7 +325,11 @@ def mangle_all(names: list[str], outer: set[str] | frozenset[str] = frozenset(),
         candidate = "user" + name if name.startswith("_") else name
         if candidate.startswith(RESERVED_PREFIXES):
             candidate = "user_" + candidate
-        while is_reserved(candidate, member) or candidate in taken or (candidate != name and candidate in sources):
+        while (
+            is_reserved(candidate, member)
+            or candidate in taken
+            or (candidate != name and candidate in sources)
+        ):
             candidate += "_"
         taken.add(candidate)
         result[name] = candidate

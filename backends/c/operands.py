@@ -28,4 +28,3 @@ def operands(i: nodes.Instr) -> list[nodes.Operand]:
         case nodes.While(condition=c):
             return [c]
     return []
-

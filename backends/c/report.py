@@ -54,7 +54,9 @@ class Report:
     math: cortexm.SectionSizes  # aero_math.o, the portable functions
 
 
-def build_report(module, cpu: str = "cortex-m4", opt: str = "-O2", work: Path | None = None) -> Report:
+def build_report(
+    module, cpu: str = "cortex-m4", opt: str = "-O2", work: Path | None = None
+) -> Report:
     if cpu not in cortexm.TARGETS:
         raise ReportError(f"unknown cpu {cpu!r}; choose one of {', '.join(cortexm.TARGETS)}")
     with tempfile.TemporaryDirectory(prefix="aero-report-") as tmp:
@@ -66,8 +68,18 @@ def build_report(module, cpu: str = "cortex-m4", opt: str = "-O2", work: Path | 
         objects = []
         for name in (f"{module.name}.c", "aero_math.c"):
             obj = out / f"{Path(name).stem}.o"
-            cmd = ["arm-none-eabi-gcc", *cortexm.TARGETS[cpu].arch_flags, opt, "-std=c99", "-ffp-contract=off",
-                   *REPORT_FLAGS, "-c", name, "-o", obj.name]
+            cmd = [
+                "arm-none-eabi-gcc",
+                *cortexm.TARGETS[cpu].arch_flags,
+                opt,
+                "-std=c99",
+                "-ffp-contract=off",
+                *REPORT_FLAGS,
+                "-c",
+                name,
+                "-o",
+                obj.name,
+            ]
             done = subprocess.run(cmd, capture_output=True, text=True, cwd=out)
             if done.returncode != 0:
                 raise ReportError(f"compiling {name} failed:\n{done.stderr}")
@@ -77,7 +89,9 @@ def build_report(module, cpu: str = "cortex-m4", opt: str = "-O2", work: Path | 
         generated_size, math_size = cortexm.size_report(objects)
     figures = {name: _worst(name, graph, frames, sizes, ()) for name in graph}  # raises on a cycle
     generated = sorted(n for n in frames if n.startswith(f"{module.name}_"))
-    entry = tuple(n for n in generated if re.search(r"_(step(_\w+)?|init)$", n) or n in _proc_names(module))
+    entry = tuple(
+        n for n in generated if re.search(r"_(step(_\w+)?|init)$", n) or n in _proc_names(module)
+    )
     return Report(cpu, opt, tuple(figures[n] for n in generated), entry, generated_size, math_size)
 
 
@@ -102,7 +116,9 @@ def _read_callgraph(text: str, graph: dict[str, list[str]], frames: dict[str, in
 
 
 def _section_sizes(obj: Path) -> dict[str, int]:
-    listing = subprocess.run(["arm-none-eabi-size", "-A", str(obj)], capture_output=True, text=True, check=True).stdout
+    listing = subprocess.run(
+        ["arm-none-eabi-size", "-A", str(obj)], capture_output=True, text=True, check=True
+    ).stdout
     sizes = {}
     for line in listing.splitlines():
         parts = line.split()
@@ -113,7 +129,7 @@ def _section_sizes(obj: Path) -> dict[str, int]:
 
 def _worst(name, graph, frames, sizes, stack: tuple[str, ...]) -> FunctionFigures:
     if name in stack:
-        raise ReportError("call cycle: " + " -> ".join((*stack[stack.index(name):], name)))
+        raise ReportError("call cycle: " + " -> ".join((*stack[stack.index(name) :], name)))
     frame = frames.get(name)
     if frame is None:
         return FunctionFigures(name, sizes.get(name, 0), None, 0, (), (name,))
@@ -122,35 +138,51 @@ def _worst(name, graph, frames, sizes, stack: tuple[str, ...]) -> FunctionFigure
     for callee in graph.get(name, []):
         figure = _worst(callee, graph, frames, sizes, (*stack, name))
         library |= set(figure.library_calls)
-        if figure.frame_bytes is not None and (deepest is None or figure.worst_stack > deepest.worst_stack):
+        if figure.frame_bytes is not None and (
+            deepest is None or figure.worst_stack > deepest.worst_stack
+        ):
             deepest = figure
     below = deepest.worst_stack if deepest is not None else 0
     path = (name, *deepest.path) if deepest is not None else (name,)
-    return FunctionFigures(name, sizes.get(name, 0), frame, frame + below, path, tuple(sorted(library)))
+    return FunctionFigures(
+        name, sizes.get(name, 0), frame, frame + below, path, tuple(sorted(library))
+    )
 
 
 def format_report(report: Report, title: str) -> str:
     g, m = report.generated, report.math
-    lines = [f"{title}: {report.cpu} {report.opt}: generated code text {g.text} B, data {g.data} B, bss {g.bss} B; "
-             f"portable math text {m.text} B",
-             f"{'function':44} {'code B':>7} {'frame B':>8} {'worst stack B':>14}  deepest path / library calls"]
+    lines = [
+        f"{title}: {report.cpu} {report.opt}: generated code text {g.text} B, data {g.data} B, bss {g.bss} B; "
+        f"portable math text {m.text} B",
+        f"{'function':44} {'code B':>7} {'frame B':>8} {'worst stack B':>14}  deepest path / library calls",
+    ]
     for f in report.functions:
         mark = "*" if f.name in report.entry_points else " "
         tail = " -> ".join(f.path[1:]) if len(f.path) > 1 else "-"
         if f.library_calls:
             tail += f"  [+ {', '.join(f.library_calls)}]"
-        lines.append(f"{mark}{f.name:43} {f.code_bytes:7} {f.frame_bytes:8} {f.worst_stack:14}  {tail}")
-    lines.append("* entry point; worst stack = own frame + deepest chain of callees compiled here; "
-                 "library routines in [ ] are not counted")
+        lines.append(
+            f"{mark}{f.name:43} {f.code_bytes:7} {f.frame_bytes:8} {f.worst_stack:14}  {tail}"
+        )
+    lines.append(
+        "* entry point; worst stack = own frame + deepest chain of callees compiled here; "
+        "library routines in [ ] are not counted"
+    )
     return "\n".join(lines)
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m aerolang.backends.c.report",
-                                description="Cortex-M code size and stack depth of a program's generated C.")
+    p = argparse.ArgumentParser(
+        prog="python -m aerolang.backends.c.report",
+        description="Cortex-M code size and stack depth of a program's generated C.",
+    )
     p.add_argument("files", nargs="+", metavar="FILE")
-    p.add_argument("--cpu", choices=tuple(cortexm.TARGETS), action="append",
-                   help="target (repeatable; default both cortex-m4 and cortex-m3)")
+    p.add_argument(
+        "--cpu",
+        choices=tuple(cortexm.TARGETS),
+        action="append",
+        help="target (repeatable; default both cortex-m4 and cortex-m3)",
+    )
     p.add_argument("--opt", default="-O2", choices=cortexm.OPT_LEVELS)
     args = p.parse_args(argv)
     status = 0

@@ -69,7 +69,8 @@ def has_checked_access(comp: nodes.Component, body: nodes.Block) -> bool:
     """Outside @EMBEDDED every non-constant POOL index is checked at run time."""
     return not comp.embedded and any(
         isinstance(i, (nodes.Load, nodes.Store)) and not isinstance(i.index, nodes.Const)
-        for i in instructions(body))
+        for i in instructions(body)
+    )
 
 
 def build(module: nodes.Module) -> ModuleSymbols:
@@ -78,14 +79,18 @@ def build(module: nodes.Module) -> ModuleSymbols:
 
     def claim(c_name: str, what: str) -> str:
         if c_name in owners:
-            raise CNameError(f"the C name '{c_name}' of {what} is also the C name of {owners[c_name]}; "
-                             "rename one of them")
+            raise CNameError(
+                f"the C name '{c_name}' of {what} is also the C name of {owners[c_name]}; "
+                "rename one of them"
+            )
         owners[c_name] = what
         return c_name
 
     if prefix == "aero" or prefix.startswith("aero_"):
-        raise CNameError(f"MODULE {module.name}: the C backend reserves names starting with 'aero_' for its "
-                         "runtime (aero_rt.h, aero_math.h, ...); rename the module")
+        raise CNameError(
+            f"MODULE {module.name}: the C backend reserves names starting with 'aero_' for its "
+            "runtime (aero_rt.h, aero_math.h, ...); rename the module"
+        )
     claim(prefix, f"MODULE {module.name}")
     module_init = claim(f"{prefix}_init", "the module's init function")
     spec_names = {}
@@ -95,10 +100,17 @@ def build(module: nodes.Module) -> ModuleSymbols:
             claim(f"{base}_t", f"the type of COMPONENT {comp.name}"),
             claim(f"{base}_init", f"the init function of COMPONENT {comp.name}"),
             claim(f"{base}_step", f"the step function of COMPONENT {comp.name}"),
-            {loop.name: claim(f"{base}_step_{loop.name}", f"LOOP {comp.name}.{loop.name}") for loop in comp.loops},
+            {
+                loop.name: claim(f"{base}_step_{loop.name}", f"LOOP {comp.name}.{loop.name}")
+                for loop in comp.loops
+            },
         )
-    instances = {inst.name: InstanceSymbol(claim(f"{prefix}_{inst.name}", f"INSTANCE {inst.name}"), inst.component)
-                 for inst in module.instances}
+    instances = {
+        inst.name: InstanceSymbol(
+            claim(f"{prefix}_{inst.name}", f"INSTANCE {inst.name}"), inst.component
+        )
+        for inst in module.instances
+    }
     proc_names = {}
     for comp in module.components:
         for proc in comp.procs:
@@ -110,7 +122,9 @@ def build(module: nodes.Module) -> ModuleSymbols:
     components = {}
     for comp in module.components:
         c_type, init, step, loops = spec_names[comp.name]
-        members = mangle_all([f.name for f in comp.fields] + [i.name for i in comp.instances], member=True)
+        members = mangle_all(
+            [f.name for f in comp.fields] + [i.name for i in comp.instances], member=True
+        )
         procs = {}
         for proc in comp.procs:
             uses, writes = effects.of(comp.name, proc.name)
@@ -118,15 +132,31 @@ def build(module: nodes.Module) -> ModuleSymbols:
         everys = {loop.every for loop in comp.loops}
         tick = lcm(*everys) if everys and everys != {1} else 0
         if tick >= 2**32:
-            raise CNameError(f"the loop periods of COMPONENT {comp.name} repeat only after {tick} base ticks, "
-                             "more than a 32-bit scheduler counter holds")
+            raise CNameError(
+                f"the loop periods of COMPONENT {comp.name} repeat only after {tick} base ticks, "
+                "more than a 32-bit scheduler counter holds"
+            )
         components[comp.name] = ComponentSymbols(
-            comp.name, c_type, init, step, loops, procs,
+            comp.name,
+            c_type,
+            init,
+            step,
+            loops,
+            procs,
             {f.name: members[f.name] for f in comp.fields},
             {i.name: InstanceSymbol(members[i.name], i.component) for i in comp.instances},
-            any(has_checked_access(comp, body) for body in _bodies(comp)), tick)
-    return ModuleSymbols(module.name, f"{module.name}.h", f"{module.name.upper()}_H", module_init,
-                         {c.name: c.value for c in module.consts}, components, instances)
+            any(has_checked_access(comp, body) for body in _bodies(comp)),
+            tick,
+        )
+    return ModuleSymbols(
+        module.name,
+        f"{module.name}.h",
+        f"{module.name.upper()}_H",
+        module_init,
+        {c.name: c.value for c in module.consts},
+        components,
+        instances,
+    )
 
 
 def _bodies(comp: nodes.Component):
@@ -162,4 +192,3 @@ class _Effects:
                     writes |= callee_writes
         self.memo[key] = (uses, writes)
         return uses, writes
-

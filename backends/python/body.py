@@ -19,8 +19,16 @@ from aerolang.ir import nodes
 from aerolang.ir.passes.backend_support import PYTHON_MAX_BLOCK_DEPTH
 from aerolang.ir.walk import instructions
 
-EXPRESSION_INSTRS = (nodes.BinOp, nodes.UnOp, nodes.Convert, nodes.Cast, nodes.Call, nodes.Load, nodes.ProcCall,
-                     nodes.Logical)
+EXPRESSION_INSTRS = (
+    nodes.BinOp,
+    nodes.UnOp,
+    nodes.Convert,
+    nodes.Cast,
+    nodes.Call,
+    nodes.Load,
+    nodes.ProcCall,
+    nodes.Logical,
+)
 INDENT = "    "
 _ABSENT = object()
 # Python refuses more than 200 nested brackets in one expression; a deeper expression is cut into
@@ -73,7 +81,9 @@ def instr_operands(instr) -> tuple:
 
 
 def _is_expression(instr) -> bool:
-    return isinstance(instr, EXPRESSION_INSTRS) and not (isinstance(instr, nodes.ProcCall) and instr.dest is None)
+    return isinstance(instr, EXPRESSION_INSTRS) and not (
+        isinstance(instr, nodes.ProcCall) and instr.dest is None
+    )
 
 
 @dataclass(slots=True)
@@ -89,11 +99,19 @@ class BodyEmitter:
     """Emits one body: `printer` (operators.Printer) renders single instructions and operands;
     this class decides what is folded, what is named, and the statement structure."""
 
-    def __init__(self, printer: "operators.Printer", uses: Counter, local_name: Callable[[str], str], ranges=None,
-                 source: str = ""):
+    def __init__(
+        self,
+        printer: "operators.Printer",
+        uses: Counter,
+        local_name: Callable[[str], str],
+        ranges=None,
+        source: str = "",
+    ):
         self.p = printer
         self.source = source  # the source path, for errors
-        self.ranges = ranges  # interval facts; FOR variables are entered while their body is emitted
+        self.ranges = (
+            ranges  # interval facts; FOR variables are entered while their body is emitted
+        )
         self.uses = uses
         self.local_name = local_name
         self.unread_locals: set[str] = set()
@@ -123,44 +141,72 @@ class BodyEmitter:
 
     def statement(self, group: list, instr, depth: int) -> list[str]:
         if depth > PYTHON_MAX_BLOCK_DEPTH:
-            raise NestingError(f"{self.source}:{instr.span.line}: blocks nested {depth} deep inside a PROC or LOOP "
-                               f"cannot be written in Python (at most {PYTHON_MAX_BLOCK_DEPTH}: Python allows 100 levels of "
-                               "indentation); the C backend has no such limit")
+            raise NestingError(
+                f"{self.source}:{instr.span.line}: blocks nested {depth} deep inside a PROC or LOOP "
+                f"cannot be written in Python (at most {PYTHON_MAX_BLOCK_DEPTH}: Python allows 100 levels of "
+                "indentation); the C backend has no such limit"
+            )
         pad = INDENT * depth
         match instr:
             case nodes.Copy(dest=d, value=v):
                 target = self.target(d)
                 note = self.unread_note(d) if isinstance(d, nodes.Local) else ""
-                return self.simple(group, (v,), lambda ops: [f"{target} = {ops[0].text}{note}"], depth)
+                return self.simple(
+                    group, (v,), lambda ops: [f"{target} = {ops[0].text}{note}"], depth
+                )
             case nodes.Declare(local=local, value=v):
                 name = self.local_name(local.name)
-                return self.simple(group, (v,), lambda ops: [f"{name} = {ops[0].text}{self.unread_note(local)}"], depth)
+                return self.simple(
+                    group,
+                    (v,),
+                    lambda ops: [f"{name} = {ops[0].text}{self.unread_note(local)}"],
+                    depth,
+                )
             case nodes.Store(pool=pool, index=i, value=v):
-                return self.simple(group, (i, v), lambda ops: [self.p.store(pool, i, ops[0], ops[1], instr.span.line)],
-                                   depth)
+                return self.simple(
+                    group,
+                    (i, v),
+                    lambda ops: [self.p.store(pool, i, ops[0], ops[1], instr.span.line)],
+                    depth,
+                )
             case nodes.Return(value=v):
                 if v is None:
                     return self.simple(group, (), lambda ops: ["return"], depth)
                 return self.simple(group, (v,), lambda ops: [f"return {ops[0].text}"], depth)
             case nodes.ProcCall(args=args):
-                return self.simple(group, args, lambda ops: [self.p.proc_call(instr, ops).text], depth)
+                return self.simple(
+                    group, args, lambda ops: [self.p.proc_call(instr, ops).text], depth
+                )
             case nodes.If():
                 return self.if_(instr, depth)
             case nodes.For(var=var, start=a, stop=b, bounds_block=bounds, body=body):
                 head = self.condition_group(bounds, (a, b))
                 name = self.local_name(var.name)
                 start, stop = head.operands
-                rng = f"range({stop.text})" if start.text == "0" else f"range({start.text}, {stop.text})"
-                return ([pad + s for s in head.prelude] + [f"{pad}for {name} in {rng}:"]
-                        + self.for_body(var, a, b, body, depth + 1))
+                rng = (
+                    f"range({stop.text})"
+                    if start.text == "0"
+                    else f"range({start.text}, {stop.text})"
+                )
+                return (
+                    [pad + s for s in head.prelude]
+                    + [f"{pad}for {name} in {rng}:"]
+                    + self.for_body(var, a, b, body, depth + 1)
+                )
             case nodes.While(condition_block=cb, condition=c, body=body):
                 head = self.condition_group(cb, (c,))
                 if not head.prelude:
                     return [f"{pad}while {head.operands[0].text}:"] + self.block(body, depth + 1)
                 inner = pad + INDENT
-                return ([f"{pad}while True:"] + [inner + s for s in head.prelude]
-                        + [f"{inner}if not {operators.parens(head.operands[0], operators.CMP).text}:",
-                           f"{inner}{INDENT}break"] + self.block(body, depth + 1))
+                return (
+                    [f"{pad}while True:"]
+                    + [inner + s for s in head.prelude]
+                    + [
+                        f"{inner}if not {operators.parens(head.operands[0], operators.CMP).text}:",
+                        f"{inner}{INDENT}break",
+                    ]
+                    + self.block(body, depth + 1)
+                )
         raise AssertionError(instr)
 
     def for_body(self, var: nodes.Local, start, stop, body: nodes.Block, depth: int) -> list[str]:
@@ -213,13 +259,19 @@ class BodyEmitter:
             return self._render(group, operands, fold=True)
         expected = _ir_events(group, operands)
         calls = {i.dest.id for i in group if isinstance(i, nodes.ProcCall) and i.dest is not None}
-        for attempt in (self._render(group, operands, fold=True),
-                        self._render(group, operands, fold=True, named=calls)):
-            if _same_order(attempt.events + [e for o in attempt.operands for e in o.events], expected):
+        for attempt in (
+            self._render(group, operands, fold=True),
+            self._render(group, operands, fold=True, named=calls),
+        ):
+            if _same_order(
+                attempt.events + [e for o in attempt.operands for e in o.events], expected
+            ):
                 return attempt
         return self._render(group, operands, fold=False)
 
-    def _render(self, group: list, operands, fold: bool, consumer="consumer", named=frozenset()) -> Rendered:
+    def _render(
+        self, group: list, operands, fold: bool, consumer="consumer", named=frozenset()
+    ) -> Rendered:
         out = Rendered()
         env: dict[int, Expr] = {}
         for instr in group:
@@ -229,10 +281,18 @@ class BodyEmitter:
                     env[instr.dest.id] = expr
                     continue
             else:
-                args = [self._operand(op, env, (instr.dest.id, k)) for k, op in enumerate(instr_operands(instr))]
+                args = [
+                    self._operand(op, env, (instr.dest.id, k))
+                    for k, op in enumerate(instr_operands(instr))
+                ]
                 expr = self.p.instr(instr, args)
             n = self.uses[instr.dest.id]
-            if fold and n == 1 and instr.dest.id not in named and _nests_below(expr.text, MAX_NESTING):
+            if (
+                fold
+                and n == 1
+                and instr.dest.id not in named
+                and _nests_below(expr.text, MAX_NESTING)
+            ):
                 env[instr.dest.id] = expr
                 continue
             name = f"_t{instr.dest.id}"
@@ -242,16 +302,22 @@ class BodyEmitter:
         out.operands = [self._operand(op, env, (consumer, k)) for k, op in enumerate(operands)]
         return out
 
-    def _logical(self, instr: nodes.Logical, env: dict, out: Rendered, fold: bool, named) -> tuple[Expr, bool]:
+    def _logical(
+        self, instr: nodes.Logical, env: dict, out: Rendered, fold: bool, named
+    ) -> tuple[Expr, bool]:
         """`a and b` folded, or (True) as statements into out.prelude with its result in `_t<n>`."""
         left = self._operand(instr.left, env, (instr.dest.id, 0))
-        right = self._render(list(instr.right_block.body), (instr.right,), fold, (instr.dest.id, "right"), named)
+        right = self._render(
+            list(instr.right_block.body), (instr.right,), fold, (instr.dest.id, "right"), named
+        )
         if fold and not right.prelude:
             return operators.logical(instr.op, left, right.operands[0]), False
         name = f"_t{instr.dest.id}"  # AND/OR as statements: the right side runs only when needed
         test = name if instr.op == "and" else f"not {name}"
         out.prelude += [f"{name} = {left.text}", f"if {test}:"]
-        out.prelude += [INDENT + s for s in right.prelude] + [f"{INDENT}{name} = {right.operands[0].text}"]
+        out.prelude += [INDENT + s for s in right.prelude] + [
+            f"{INDENT}{name} = {right.operands[0].text}"
+        ]
         out.events += list(left.events) + right.events + list(right.operands[0].events)
         return Expr(name, ATOM), True
 

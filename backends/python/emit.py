@@ -87,32 +87,51 @@ class ModuleEmitter:
         self._ranges: dict[str, Ranges] = {}
         self._stored: dict[str, dict[str, str]] = {}
         self.const_values = {c.name: c.value.value for c in module.consts}
-        self.names = {c.name: ComponentNames(c, self.module_scope[c.name], module_names) for c in module.components}
+        self.names = {
+            c.name: ComponentNames(c, self.module_scope[c.name], module_names)
+            for c in module.components
+        }
 
     # --- the whole file -----------------------------------------------------------------------
     def text(self) -> str:
         consts = [self.const_line(c) for c in self.m.consts]
         classes = [self.component(c) for c in self.m.components]
-        instances = [f"{self.module_scope[i.name]} = {self.construct(i)}  # INSTANCE {i.name}: {i.component}"
-                     for i in self.m.instances]
-        return render("python/templates/module.j2", source=self.source_name, module=self.m.name,
-                      exact=self.exact, imports=self.imports(), consts=consts, classes=classes,
-                      instances=instances)
+        instances = [
+            f"{self.module_scope[i.name]} = {self.construct(i)}  # INSTANCE {i.name}: {i.component}"
+            for i in self.m.instances
+        ]
+        return render(
+            "python/templates/module.j2",
+            source=self.source_name,
+            module=self.m.name,
+            exact=self.exact,
+            imports=self.imports(),
+            consts=consts,
+            classes=classes,
+            instances=instances,
+        )
 
     def imports(self) -> list[str]:
         portable = sorted(n for n in self.used if self.exact and n in portable_math.__all__)
         local = sorted(n for n in self.used if n not in portable)
-        return [_import_line(mod, names) for mod, names in ((PORTABLE_MODULE, portable), (RUNTIME_MODULE, local))
-                if names]
+        return [
+            _import_line(mod, names)
+            for mod, names in ((PORTABLE_MODULE, portable), (RUNTIME_MODULE, local))
+            if names
+        ]
 
     def printer(self, comp: nodes.Component, local_name, ranges) -> Printer:
-        return Printer(self.exact, self.used, local_name=local_name,
-                       field_path=lambda ref: self.field_path(comp, ref),
-                       const_name=lambda n: self.module_scope[n],
-                       proc_method=lambda call: self.proc_path(comp, call),
-                       const_value=lambda name: self.const_values[name],
-                       fits_i32=lambda instr: ranges.of_instr(instr, 0) is not None,
-                       in_range=lambda index, size: _unchecked_index(ranges, index, size, comp.embedded))
+        return Printer(
+            self.exact,
+            self.used,
+            local_name=local_name,
+            field_path=lambda ref: self.field_path(comp, ref),
+            const_name=lambda n: self.module_scope[n],
+            proc_method=lambda call: self.proc_path(comp, call),
+            const_value=lambda name: self.const_values[name],
+            fits_i32=lambda instr: ranges.of_instr(instr, 0) is not None,
+            in_range=lambda index, size: _unchecked_index(ranges, index, size, comp.embedded),
+        )
 
     def const_line(self, c: nodes.ConstDef) -> str:
         return f"{self.module_scope[c.name]} = {self.scratch().literal(c.value).text}  # CONST {c.type}"
@@ -141,19 +160,24 @@ class ModuleEmitter:
     def component(self, comp: nodes.Component) -> dict:
         names = self.names[comp.name]
         stored = self.stored_binary32(comp)
-        members = ([stored.get(f.name, names[f.name]) for f in comp.fields]
-                   + [names[i.name] for i in comp.instances])
+        members = [stored.get(f.name, names[f.name]) for f in comp.fields] + [
+            names[i.name] for i in comp.instances
+        ]
         if len(comp.loops) > 1:
             members.append(TICK)
         return {
             "name": names.class_name,
             "doc": self.class_doc(comp),
             "slots": _slots(members),
-            "properties": [f'{names[f.name]} = {self.need("binary32_field")}("{stored[f.name]}")  # {f.kind} {f.written}'
-                           for f in comp.fields if f.name in stored],
+            "properties": [
+                f'{names[f.name]} = {self.need("binary32_field")}("{stored[f.name]}")  # {f.kind} {f.written}'
+                for f in comp.fields
+                if f.name in stored
+            ],
             "signature": self.signature(comp),
             "init": self.init_lines(comp),
-            "methods": [self.proc(comp, p) for p in comp.procs] + [self.loop(comp, loop) for loop in comp.loops],
+            "methods": [self.proc(comp, p) for p in comp.procs]
+            + [self.loop(comp, loop) for loop in comp.loops],
             "step": self.step(comp),
         }
 
@@ -165,8 +189,10 @@ class ModuleEmitter:
         if comp.name not in self._stored:
             names = self.names[comp.name]
             self._stored[comp.name] = {
-                f.name: names.scope.fresh(f"_{names[f.name]}") for f in comp.fields
-                if f.kind in ("PARAM", "INPUT") and isinstance(f.type, Float) and f.type.bits == 32}
+                f.name: names.scope.fresh(f"_{names[f.name]}")
+                for f in comp.fields
+                if f.kind in ("PARAM", "INPUT") and isinstance(f.type, Float) and f.type.bits == 32
+            }
         return self._stored[comp.name]
 
     def class_doc(self, comp: nodes.Component) -> str:
@@ -212,7 +238,9 @@ class ModuleEmitter:
                 value = literal.literal(f.init).text if f.init is not None else _zero(f.type)
                 lines.append(f"self.{name} = {value}{comment}")
         for inst in comp.instances:
-            lines.append(f"self.{names[inst.name]} = {self.construct(inst)}  # INSTANCE {inst.component}")
+            lines.append(
+                f"self.{names[inst.name]} = {self.construct(inst)}  # INSTANCE {inst.component}"
+            )
         if len(comp.loops) > 1:
             lines.append(f"self.{TICK} = 0  # base ticks elapsed, modulo {_period_lcm(comp)}")
         return lines
@@ -238,17 +266,30 @@ class ModuleEmitter:
     # --- methods --------------------------------------------------------------------------------
     def body_emitter(self, comp: nodes.Component, body: nodes.Block, params=()) -> BodyEmitter:
         uses = temp_uses(body)
-        temps = {f"_t{i.dest.id}" for i in instructions(body) if getattr(i, "dest", None) is not None
-                 and isinstance(i.dest, nodes.Temp)}
+        temps = {
+            f"_t{i.dest.id}"
+            for i in instructions(body)
+            if getattr(i, "dest", None) is not None and isinstance(i.dest, nodes.Temp)
+        }
         scope = Scope({"self"} | temps, parent=self.module_scope)
         for p in params:
             scope.add(p.name)
         ranges = self.ranges(comp)
         ranges.enter(body)
-        emitter = BodyEmitter(self.printer(comp, scope.add, ranges), uses, scope.add, ranges, self.source_name)
-        read = {op.name for i in instructions(body) for op in instr_operands(i) if isinstance(op, nodes.Local)}
-        emitter.unread_locals = {i.local.name for i in instructions(body)
-                                 if isinstance(i, nodes.Declare) and i.local.name not in read}
+        emitter = BodyEmitter(
+            self.printer(comp, scope.add, ranges), uses, scope.add, ranges, self.source_name
+        )
+        read = {
+            op.name
+            for i in instructions(body)
+            for op in instr_operands(i)
+            if isinstance(op, nodes.Local)
+        }
+        emitter.unread_locals = {
+            i.local.name
+            for i in instructions(body)
+            if isinstance(i, nodes.Declare) and i.local.name not in read
+        }
         return emitter
 
     def ranges(self, comp: nodes.Component) -> Ranges:
@@ -260,7 +301,9 @@ class ModuleEmitter:
 
     def proc(self, comp: nodes.Component, proc: nodes.Proc) -> dict:
         emitter = self.body_emitter(comp, proc.body, proc.params)
-        params = "".join(f", {emitter.local_name(p.name)}: {_annotation(p.type)}" for p in proc.params)
+        params = "".join(
+            f", {emitter.local_name(p.name)}: {_annotation(p.type)}" for p in proc.params
+        )
         result = _annotation(proc.result) if proc.result is not None else "None"
         generic = f"<{', '.join(proc.unit_vars)}>" if proc.unit_vars else ""
         written = ", ".join(f"{p.name}: {p.type}" for p in proc.params)
@@ -269,7 +312,9 @@ class ModuleEmitter:
         # PROC parameters, so a parameter named like a LET elsewhere would borrow that LET's range:
         # mark the parameters unknown (the entry the FOR variables use) while this body is emitted.
         ranges = self.ranges(comp)
-        saved = {p.name: ranges.loop_vars[p.name] for p in proc.params if p.name in ranges.loop_vars}
+        saved = {
+            p.name: ranges.loop_vars[p.name] for p in proc.params if p.name in ranges.loop_vars
+        }
         ranges.loop_vars.update({p.name: None for p in proc.params})
         try:
             body = emitter.block(proc.body, 0)
@@ -286,8 +331,11 @@ class ModuleEmitter:
     def binary32_arguments(self, proc: nodes.Proc, emitter: BodyEmitter) -> list[str]:
         """Under --exact, F32 arguments are rounded on entry, as a C function taking a float
         receives them: a caller in Python may pass any float (generated callers pass binary32)."""
-        names = [emitter.local_name(p.name) for p in proc.params
-                 if self.exact and isinstance(p.type, Float) and p.type.bits == 32]
+        names = [
+            emitter.local_name(p.name)
+            for p in proc.params
+            if self.exact and isinstance(p.type, Float) and p.type.bits == 32
+        ]
         if not names:
             return []
         values = ", ".join(f"{self.need('f32')}({n})" for n in names)
@@ -314,16 +362,23 @@ class ModuleEmitter:
             body += [run] if loop.every == 1 else [f"if tick % {loop.every} == 0:", f"    {run}"]
         body.append(f"self.{TICK} = (tick + 1) % {_period_lcm(comp)}")
         order = ", ".join(f"{loop.name} every {_nth(loop.every)}" for loop in comp.loops)
-        return {"alias": None, "doc": f"One base tick ({_seconds(comp.base_tick_seconds)}): {order}.",
-                "body": body}
+        return {
+            "alias": None,
+            "doc": f"One base tick ({_seconds(comp.base_tick_seconds)}): {order}.",
+            "body": body,
+        }
 
 
 def _slots(members: list[str]) -> str:
     """The __slots__ tuple in the natural order ruff (RUF023) expects: digit runs compare as numbers."""
     if not members:
         return ""
-    ordered = sorted(members, key=lambda n: [(0, int(p), "") if p.isdigit() else (1, 0, p)
-                                             for p in re.split(r"(\d+)", n) if p])
+    ordered = sorted(
+        members,
+        key=lambda n: [
+            (0, int(p), "") if p.isdigit() else (1, 0, p) for p in re.split(r"(\d+)", n) if p
+        ],
+    )
     quoted = ", ".join(f'"{n}"' for n in ordered)
     return f"({quoted},)" if len(ordered) == 1 else f"({quoted})"
 
@@ -393,5 +448,3 @@ def _import_line(module: str, names: list[str]) -> str:
     if len(line) <= 88:  # the line length of ruff's import sorting (I001)
         return line
     return f"from {module} import (\n" + "".join(f"    {n},\n" for n in names) + ")"
-
-

@@ -11,7 +11,8 @@ the generated file does not depend on which Python ran the compiler.
 
 import keyword
 
-PYTHON_BUILTINS = frozenset("""
+PYTHON_BUILTINS = frozenset(
+    """
 ArithmeticError AssertionError AttributeError BaseException BaseExceptionGroup BlockingIOError
 BrokenPipeError BufferError BytesWarning ChildProcessError ConnectionAbortedError ConnectionError
 ConnectionRefusedError ConnectionResetError DeprecationWarning EOFError Ellipsis EncodingWarning
@@ -29,7 +30,8 @@ dict dir divmod enumerate eval exec exit filter float format frozenset getattr g
 help hex id input int isinstance issubclass iter len license list locals map max memoryview min
 next object oct open ord pow print property quit range repr reversed round set setattr slice sorted
 staticmethod str sum super tuple type vars zip
-""".split())  # noqa: SIM905 (a word list reads better)
+""".split()
+)
 
 PYTHON_KEYWORDS = frozenset(keyword.kwlist) | {"match", "case", "type", "_"}
 AMBIGUOUS = frozenset({"l", "O", "I"})  # ruff E741
@@ -49,7 +51,9 @@ def python_name(name: str, taken: set[str] | frozenset[str] = frozenset()) -> st
 class Scope:
     """One Python namespace: reserved generator names, then source names in a fixed order."""
 
-    def __init__(self, reserved: set[str] | frozenset[str] = frozenset(), parent: "Scope | None" = None):
+    def __init__(
+        self, reserved: set[str] | frozenset[str] = frozenset(), parent: "Scope | None" = None
+    ):
         self.reserved = set(reserved)
         self.parent = parent
         self.names: dict[str, str] = {}

@@ -25,7 +25,9 @@ class Expr:
     text: str
     prec: int
     events: tuple = ()  # field reads ("r", key) and PROC calls ("c", key) in evaluation order
-    ring: "Expr | None" = None  # for wrap_i32(e) of + - * or neg: e, which another + - * may use unwrapped
+    ring: "Expr | None" = (
+        None  # for wrap_i32(e) of + - * or neg: e, which another + - * may use unwrapped
+    )
 
 
 def parens(e: Expr, below: int) -> Expr:
@@ -77,8 +79,19 @@ class Printer:
     CONST values. A Printer without them renders literals only. `used` collects the runtime names
     the module must import (shared by every Printer of a module)."""
 
-    def __init__(self, exact: bool, used: set[str], *, local_name=None, field_path=None, const_name=None,
-                 proc_method=None, const_value=None, fits_i32=None, in_range=None):
+    def __init__(
+        self,
+        exact: bool,
+        used: set[str],
+        *,
+        local_name=None,
+        field_path=None,
+        const_name=None,
+        proc_method=None,
+        const_value=None,
+        fits_i32=None,
+        in_range=None,
+    ):
         self.exact = exact
         self.used = used
         self.local_name = local_name
@@ -155,9 +168,14 @@ class Printer:
             case nodes.Load(pool=pool, index=index):
                 own = tuple(own_events(instr, key))
                 if self.proved(pool, index):
-                    return Expr(f"{self.field_path(pool)}.items[{args[0].text}]", ATOM, args[0].events + own)
-                return Expr(f"{self.field_path(pool)}.get({args[0].text}, line={instr.span.line})", ATOM,
-                            args[0].events + own)
+                    return Expr(
+                        f"{self.field_path(pool)}.items[{args[0].text}]", ATOM, args[0].events + own
+                    )
+                return Expr(
+                    f"{self.field_path(pool)}.get({args[0].text}, line={instr.span.line})",
+                    ATOM,
+                    args[0].events + own,
+                )
             case nodes.ProcCall():
                 return self.proc_call(instr, args)
         raise AssertionError(instr)
@@ -184,11 +202,18 @@ class Printer:
     def binop(self, instr: nodes.BinOp, a: Expr, b: Expr) -> Expr:
         op, t = instr.op, instr.left.type
         if op in COMPARE:
-            if isinstance(t, Bool) and (isinstance(instr.left, nodes.Const) or isinstance(instr.right, nodes.Const)):
+            if isinstance(t, Bool) and (
+                isinstance(instr.left, nodes.Const) or isinstance(instr.right, nodes.Const)
+            ):
                 return self.bool_compare(instr, a, b)
             return compare(COMPARE[op], a, b)
-        divisor = (instr.right.value if isinstance(instr.right, nodes.Const)
-                   else self.const_value(instr.right.name) if isinstance(instr.right, nodes.ConstRef) else None)
+        divisor = (
+            instr.right.value
+            if isinstance(instr.right, nodes.Const)
+            else self.const_value(instr.right.name)
+            if isinstance(instr.right, nodes.ConstRef)
+            else None
+        )
         if isinstance(t, Int):
             if op == "div":
                 if divisor not in (None, 0, -1):  # Python's // is floor division; no wrap possible

@@ -55,12 +55,12 @@ _ABS_MASK = 0x7FFFFFFF
 _EXP_INF = 0x7FF00000
 
 # exact powers of two (Python has no hex float literals)
-_TWO_P1023 = 8.98846567431158e+307  # 0x1p1023
+_TWO_P1023 = 8.98846567431158e307  # 0x1p1023
 _TWO_M969 = 2.004168360008973e-292  # 0x1p-969
 _TWO_M600 = 2.409919865102884e-181  # 0x1p-600
-_TWO_P600 = 4.149515568880993e+180  # 0x1p600
-_TWO_P54 = 1.8014398509481984e+16  # 0x1p54
-_TWO_P1022 = 4.49423283715579e+307  # 0x1p1022
+_TWO_P600 = 4.149515568880993e180  # 0x1p600
+_TWO_P54 = 1.8014398509481984e16  # 0x1p54
+_TWO_P1022 = 4.49423283715579e307  # 0x1p1022
 
 _PIO2_HI = float.fromhex("0x1.921fb54442d18p+0")
 _PIO2_LO = float.fromhex("0x1.1a62633145c07p-54")
@@ -74,6 +74,7 @@ def _h(text: str) -> float:
 
 
 # ---- exact bit manipulation -----------------------------------------------------------------
+
 
 def _bits(x: float) -> int:
     return _unpack_q(_pack_d(x))[0]
@@ -150,11 +151,24 @@ def _kernel_cos(x: float, y: float) -> float:
     return one_minus_hz + (((1.0 - one_minus_hz) - hz) + ((z * r) - (x * y)))
 
 
-_T = tuple(_h(c) for c in (
-    "0x1.5555555555563p-2", "0x1.111111110fe7ap-3", "0x1.ba1ba1bb341fep-5", "0x1.664f48406d637p-6",
-    "0x1.226e3e96e8493p-7", "0x1.d6d22c9560328p-9", "0x1.7dbc8fee08315p-10", "0x1.344d8f2f26501p-11",
-    "0x1.026f71a8d1068p-12", "0x1.47e88a03792a6p-14", "0x1.2b80f32f0a7e9p-14", "-0x1.375cbdb605373p-16",
-    "0x1.b2a7074bf7ad4p-16"))
+_T = tuple(
+    _h(c)
+    for c in (
+        "0x1.5555555555563p-2",
+        "0x1.111111110fe7ap-3",
+        "0x1.ba1ba1bb341fep-5",
+        "0x1.664f48406d637p-6",
+        "0x1.226e3e96e8493p-7",
+        "0x1.d6d22c9560328p-9",
+        "0x1.7dbc8fee08315p-10",
+        "0x1.344d8f2f26501p-11",
+        "0x1.026f71a8d1068p-12",
+        "0x1.47e88a03792a6p-14",
+        "0x1.2b80f32f0a7e9p-14",
+        "-0x1.375cbdb605373p-16",
+        "0x1.b2a7074bf7ad4p-16",
+    )
+)
 _PIO4_LO = _h("0x1.1a62633145c07p-55")
 
 
@@ -212,13 +226,46 @@ def _two_prod(a: float, b: float) -> tuple[float, float]:
 
 # Two zero words, then 1184 bits of 2/pi: the same 39 words as the C table.
 _TWO_OVER_PI_WORDS = (
-    0x00000000, 0x00000000, 0xA2F9836E, 0x4E441529, 0xFC2757D1, 0xF534DDC0,
-    0xDB629599, 0x3C439041, 0xFE5163AB, 0xDEBBC561, 0xB7246E3A, 0x424DD2E0,
-    0x06492EEA, 0x09D1921C, 0xFE1DEB1C, 0xB129A73E, 0xE88235F5, 0x2EBB4484,
-    0xE99C7026, 0xB45F7E41, 0x3991D639, 0x835339F4, 0x9C845F8B, 0xBDF9283B,
-    0x1FF897FF, 0xDE05980F, 0xEF2F118B, 0x5A0A6D1F, 0x6D367ECF, 0x27CB09B7,
-    0x4F463F66, 0x9E5FEA2D, 0x7527BAC7, 0xEBE5F17B, 0x3D0739F7, 0x8A5292EA,
-    0x6BFB5FB1, 0x1F8D5D08, 0x56033046)
+    0x00000000,
+    0x00000000,
+    0xA2F9836E,
+    0x4E441529,
+    0xFC2757D1,
+    0xF534DDC0,
+    0xDB629599,
+    0x3C439041,
+    0xFE5163AB,
+    0xDEBBC561,
+    0xB7246E3A,
+    0x424DD2E0,
+    0x06492EEA,
+    0x09D1921C,
+    0xFE1DEB1C,
+    0xB129A73E,
+    0xE88235F5,
+    0x2EBB4484,
+    0xE99C7026,
+    0xB45F7E41,
+    0x3991D639,
+    0x835339F4,
+    0x9C845F8B,
+    0xBDF9283B,
+    0x1FF897FF,
+    0xDE05980F,
+    0xEF2F118B,
+    0x5A0A6D1F,
+    0x6D367ECF,
+    0x27CB09B7,
+    0x4F463F66,
+    0x9E5FEA2D,
+    0x7527BAC7,
+    0xEBE5F17B,
+    0x3D0739F7,
+    0x8A5292EA,
+    0x6BFB5FB1,
+    0x1F8D5D08,
+    0x56033046,
+)
 _TWO_OVER_PI = int.from_bytes(b"".join(w.to_bytes(4, "big") for w in _TWO_OVER_PI_WORDS), "big")
 _TWO_OVER_PI_BITS = 32 * len(_TWO_OVER_PI_WORDS)
 _MASK192 = (1 << 192) - 1
@@ -295,6 +342,7 @@ def _rem_pio2(x: float, high: int) -> tuple[int, float, float]:
 
 
 # ---- sin, cos, tan --------------------------------------------------------------------------
+
 
 def sin(x: float) -> float:
     high = _unpack_q(_pack_d(x))[0] >> 32
@@ -415,14 +463,40 @@ def acos(x: float) -> float:
 
 # ---- atan, atan2 ----------------------------------------------------------------------------
 
-_ATAN_HI = tuple(_h(c) for c in (
-    "0x1.dac670561bb4fp-2", "0x1.921fb54442d18p-1", "0x1.f730bd281f69bp-1", "0x1.921fb54442d18p+0"))
-_ATAN_LO = tuple(_h(c) for c in (
-    "0x1.a2b7f222f65e2p-56", "0x1.1a62633145c07p-55", "0x1.007887af0cbbdp-56", "0x1.1a62633145c07p-54"))
-_A = tuple(_h(c) for c in (
-    "0x1.555555555550dp-2", "-0x1.999999998ebc4p-3", "0x1.24924920083ffp-3", "-0x1.c71c6fe231671p-4",
-    "0x1.745cdc54c206ep-4", "-0x1.3b0f2af749a6dp-4", "0x1.10d66a0d03d51p-4", "-0x1.dde2d52defd9ap-5",
-    "0x1.97b4b24760debp-5", "-0x1.2b4442c6a6c2fp-5", "0x1.0ad3ae322da11p-6"))
+_ATAN_HI = tuple(
+    _h(c)
+    for c in (
+        "0x1.dac670561bb4fp-2",
+        "0x1.921fb54442d18p-1",
+        "0x1.f730bd281f69bp-1",
+        "0x1.921fb54442d18p+0",
+    )
+)
+_ATAN_LO = tuple(
+    _h(c)
+    for c in (
+        "0x1.a2b7f222f65e2p-56",
+        "0x1.1a62633145c07p-55",
+        "0x1.007887af0cbbdp-56",
+        "0x1.1a62633145c07p-54",
+    )
+)
+_A = tuple(
+    _h(c)
+    for c in (
+        "0x1.555555555550dp-2",
+        "-0x1.999999998ebc4p-3",
+        "0x1.24924920083ffp-3",
+        "-0x1.c71c6fe231671p-4",
+        "0x1.745cdc54c206ep-4",
+        "-0x1.3b0f2af749a6dp-4",
+        "0x1.10d66a0d03d51p-4",
+        "-0x1.dde2d52defd9ap-5",
+        "0x1.97b4b24760debp-5",
+        "-0x1.2b4442c6a6c2fp-5",
+        "0x1.0ad3ae322da11p-6",
+    )
+)
 
 
 def _atan_parts(x: float, corr: float) -> tuple[float, float]:
@@ -625,6 +699,7 @@ def log(x: float) -> float:
 
 # ---- hypot ----------------------------------------------------------------------------------
 
+
 def hypot(x: float, y: float) -> float:
     ha = _high(x) & _ABS_MASK
     hb = _high(y) & _ABS_MASK
@@ -680,6 +755,7 @@ def hypot(x: float, y: float) -> float:
 
 # ---- binary32: evaluate in binary64, round once ---------------------------------------------
 
+
 def sinf(x: float) -> float:
     return _to_f32(sin(_to_f32(x)))
 
@@ -721,7 +797,31 @@ def hypotf(x: float, y: float) -> float:
 
 
 # AeroLang builtin name -> implementation, per precision (for the Python backend's --exact mode)
-F64 = MappingProxyType({"sin": sin, "cos": cos, "tan": tan, "asin": asin, "acos": acos, "atan": atan,
-                        "atan2": atan2, "exp": exp, "log": log, "hypot": hypot})
-F32 = MappingProxyType({"sin": sinf, "cos": cosf, "tan": tanf, "asin": asinf, "acos": acosf, "atan": atanf,
-                        "atan2": atan2f, "exp": expf, "log": logf, "hypot": hypotf})
+F64 = MappingProxyType(
+    {
+        "sin": sin,
+        "cos": cos,
+        "tan": tan,
+        "asin": asin,
+        "acos": acos,
+        "atan": atan,
+        "atan2": atan2,
+        "exp": exp,
+        "log": log,
+        "hypot": hypot,
+    }
+)
+F32 = MappingProxyType(
+    {
+        "sin": sinf,
+        "cos": cosf,
+        "tan": tanf,
+        "asin": asinf,
+        "acos": acosf,
+        "atan": atanf,
+        "atan2": atan2f,
+        "exp": expf,
+        "log": logf,
+        "hypot": hypotf,
+    }
+)

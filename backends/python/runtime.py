@@ -22,9 +22,33 @@ from aerolang.ir.semantics import (
 )
 
 __all__ = [
-    "I32_MAX", "I32_MIN", "List", "Pool", "PoolIndexError", "acos", "asin", "atan", "atan2", "binary32_field", "cos",
-    "exp", "f32", "float_div", "floor", "floor_div_i32", "floor_mod_i32", "hypot", "i32_from_float",
-    "inf", "isfinite", "isnan", "log", "sin", "sqrt", "tan", "wrap_i32",
+    "I32_MAX",
+    "I32_MIN",
+    "List",
+    "Pool",
+    "PoolIndexError",
+    "acos",
+    "asin",
+    "atan",
+    "atan2",
+    "binary32_field",
+    "cos",
+    "exp",
+    "f32",
+    "float_div",
+    "floor",
+    "floor_div_i32",
+    "floor_mod_i32",
+    "hypot",
+    "i32_from_float",
+    "inf",
+    "isfinite",
+    "isnan",
+    "log",
+    "sin",
+    "sqrt",
+    "tan",
+    "wrap_i32",
 ]
 
 inf = math.inf
@@ -59,6 +83,7 @@ def binary32_field(slot: str) -> property:
 
 # Math-module functions for the default (fast) mode. The math module raises ValueError or
 # OverflowError where IEEE-754 returns a NaN or an infinity; these return the IEEE value.
+
 
 def sqrt(x: float) -> float:
     return math.sqrt(x) if x >= 0.0 else math.nan  # NaN falls through to the else branch too
@@ -132,15 +157,21 @@ class Pool:
             return
         items = [v if convert is None else convert(v) for v in values]
         if len(items) != size:
-            raise ValueError(f"{self.kind} '{name}' holds {size} elements, but {len(items)} values were given")
+            raise ValueError(
+                f"{self.kind} '{name}' holds {size} elements, but {len(items)} values were given"
+            )
         self.items = items
 
     def _error(self, index, line: int | None) -> PoolIndexError:
         where = f"{self.source}:{line}: " if line is not None else ""
         if isinstance(index, int):
-            return PoolIndexError(f"{where}index {index} is outside {self.kind} '{self.name}' "
-                                  f"(valid indices 0..{len(self.items) - 1}, length {len(self.items)})")
-        return PoolIndexError(f"{where}{self.kind} '{self.name}' is indexed by an int, not {type(index).__name__}")
+            return PoolIndexError(
+                f"{where}index {index} is outside {self.kind} '{self.name}' "
+                f"(valid indices 0..{len(self.items) - 1}, length {len(self.items)})"
+            )
+        return PoolIndexError(
+            f"{where}{self.kind} '{self.name}' is indexed by an int, not {type(index).__name__}"
+        )
 
     def get(self, index: int, line: int):
         if index.__class__ is not int or not 0 <= index < len(self.items):

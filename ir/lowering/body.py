@@ -6,18 +6,18 @@ solved at each call. The rules themselves (T-ADD, T-MUL, T-DIV, assignment, call
 here as each instruction is built, so each diagnostic points at the operator or operand at fault.
 """
 
-
-from aerolang.diagnostics import Diagnostics, Note, help_, note
 from aerolang.frontend import ast
 from aerolang.ir import nodes
 from aerolang.ir.context import ComponentInfo, ModuleContext, ProcSig
-from aerolang.ir.lowering.literals import OpenLiterals
-from aerolang.ir.lowering.symbols import Symbol
-from aerolang.ir.types import BOOL, ERROR, I32, Bool, Error, Int, List, Pool, Type
-from aerolang.source import Span
 from aerolang.ir.lowering.calls import CallLowering
 from aerolang.ir.lowering.expressions import ExpressionLowering
+from aerolang.ir.lowering.literals import OpenLiterals
 from aerolang.ir.lowering.rules import TypingRules
+from aerolang.ir.lowering.symbols import Symbol
+from aerolang.ir.types import BOOL, ERROR, I32, Bool, Error, Int, List, Pool, Type
+
+from aerolang.diagnostics import Diagnostics, Note, help_, note
+from aerolang.source import Span
 
 READ_ONLY = {"PARAM": "a PARAM", "INPUT": "an INPUT"}
 
@@ -26,8 +26,14 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules):
     """Lowers one body. `mode` is "proc", "loop" or "const" (a constant expression). Statements and
     scopes are here; expressions, calls and the typing rules are in the mixins beside this file."""
 
-    def __init__(self, module: ModuleContext, component: ComponentInfo | None, mode: str,
-                 period: nodes.Const | None = None, proc: ProcSig | None = None):
+    def __init__(
+        self,
+        module: ModuleContext,
+        component: ComponentInfo | None,
+        mode: str,
+        period: nodes.Const | None = None,
+        proc: ProcSig | None = None,
+    ):
         self.m = module
         self.diags: Diagnostics = module.diags
         self.component = component
@@ -37,7 +43,9 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules):
         self.blocks: list[list[nodes.Instr]] = [[]]
         self.scopes: list[dict[str, Symbol]] = [{}]
         self.next_temp = 0
-        self.calls: list[tuple[tuple[str, ...], str, str, Span]] = []  # (path, component, proc, span)
+        self.calls: list[
+            tuple[tuple[str, ...], str, str, Span]
+        ] = []  # (path, component, proc, span)
         self.is_open = OpenLiterals()
 
     # --- plumbing ---------------------------------------------------------------------------
@@ -71,8 +79,20 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules):
 
     def declare(self, name: str, sym: Symbol) -> None:
         existing = self.lookup(name)
-        if existing is not None and existing.kind in ("local", "param", "loopvar", "field", "instance", "const"):
-            self.error("E0201", f"'{name}' is already defined", sym.span, note("first defined here", existing.span))
+        if existing is not None and existing.kind in (
+            "local",
+            "param",
+            "loopvar",
+            "field",
+            "instance",
+            "const",
+        ):
+            self.error(
+                "E0201",
+                f"'{name}' is already defined",
+                sym.span,
+                note("first defined here", existing.span),
+            )
             return
         self.scopes[-1][name] = sym
 
@@ -113,9 +133,16 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules):
         value = self.expr(s.value, declared)
         t = declared if declared is not None else value.type
         if declared is not None:
-            self.check_assignable(value, s.value, declared, s.value.span, "E0101",
-                                  f"'{s.name}'", lambda: [note(f"'{s.name}' is declared {self.text(s.type.span)}", s.type.span)],
-                                  self.text(s.type.span))
+            self.check_assignable(
+                value,
+                s.value,
+                declared,
+                s.value.span,
+                "E0101",
+                f"'{s.name}'",
+                lambda: [note(f"'{s.name}' is declared {self.text(s.type.span)}", s.type.span)],
+                self.text(s.type.span),
+            )
         if isinstance(t, (Pool, List)):
             self.error("E0203", "a LET cannot hold a whole POOL or LIST", s.span)
             t = ERROR
@@ -135,7 +162,15 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules):
             if isinstance(pool, nodes.FieldRef):
                 self.check_writable(pool, target.base, s.target.span)
             value = self.expr(s.value, elem)
-            self.check_assignable(value, s.value, elem, s.value.span, "E0101", f"an element of '{self.text(target.base.span)}'", list)
+            self.check_assignable(
+                value,
+                s.value,
+                elem,
+                s.value.span,
+                "E0101",
+                f"an element of '{self.text(target.base.span)}'",
+                list,
+            )
             self.emit(nodes.Store(pool, index, value, s.span))
             return
         var, sym = self.variable(target)
@@ -147,9 +182,16 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules):
             return
         self.check_writable(var, target, target.span, sym)
         value = self.expr(s.value, var.type)
-        self.check_assignable(value, s.value, var.type, s.value.span, "E0101",
-                              f"'{self.text(target.span)}'", lambda: self.decl_notes(target, sym),
-                              sym.written if sym is not None else None)
+        self.check_assignable(
+            value,
+            s.value,
+            var.type,
+            s.value.span,
+            "E0101",
+            f"'{self.text(target.span)}'",
+            lambda: self.decl_notes(target, sym),
+            sym.written if sym is not None else None,
+        )
         self.emit(nodes.Copy(var, value, s.span))
 
     def check_writable(self, var, target, span: Span, sym: Symbol | None = None) -> None:
@@ -157,19 +199,41 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules):
         if isinstance(var, nodes.FieldRef):
             if var.path:
                 if var.kind != "INPUT":
-                    self.error("E0202", f"'{name}' is {_article(var.kind)} of the sub-instance and is read-only to its parent",
-                               span, help_("a parent may write only the INPUTs of its sub-instances"))
+                    self.error(
+                        "E0202",
+                        f"'{name}' is {_article(var.kind)} of the sub-instance and is read-only to its parent",
+                        span,
+                        help_("a parent may write only the INPUTs of its sub-instances"),
+                    )
                 return
             if var.kind in READ_ONLY:
-                self.error("E0202", f"cannot write to '{name}': it is {READ_ONLY[var.kind]}", span,
-                           *self.decl_notes(target, sym), help_(
-                               "PARAMs are set when an instance is made" if var.kind == "PARAM"
-                               else "INPUTs are written by the environment before each step"))
+                self.error(
+                    "E0202",
+                    f"cannot write to '{name}': it is {READ_ONLY[var.kind]}",
+                    span,
+                    *self.decl_notes(target, sym),
+                    help_(
+                        "PARAMs are set when an instance is made"
+                        if var.kind == "PARAM"
+                        else "INPUTs are written by the environment before each step"
+                    ),
+                )
             return
         if sym is not None and sym.kind in ("param", "loopvar", "const"):
-            what = {"param": "a PROC parameter", "loopvar": "a FOR variable", "const": "a CONST"}[sym.kind]
-            self.error("E0202", f"cannot write to '{name}': it is {what}", span, note("declared here", sym.span),
-                       *([help_(f"copy it first: LET {name}_value = {name}")] if sym.kind == "param" else []))
+            what = {"param": "a PROC parameter", "loopvar": "a FOR variable", "const": "a CONST"}[
+                sym.kind
+            ]
+            self.error(
+                "E0202",
+                f"cannot write to '{name}': it is {what}",
+                span,
+                note("declared here", sym.span),
+                *(
+                    [help_(f"copy it first: LET {name}_value = {name}")]
+                    if sym.kind == "param"
+                    else []
+                ),
+            )
 
     def if_(self, s: ast.If) -> None:
         branches = []
@@ -203,22 +267,49 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules):
             return
         value = self.expr(s.value, result)
         if self.mode != "proc" or result is None:
-            what = "a LOOP" if self.mode == "loop" else f"PROC '{self.proc.name}', which declares no result"
-            self.error("E0106", f"RETURN with a value in {what}", s.value.span,
-                       *([help_(f"declare the result: PROC {self.proc.name}(...) -> {value.type}")] if self.proc else []))
+            what = (
+                "a LOOP"
+                if self.mode == "loop"
+                else f"PROC '{self.proc.name}', which declares no result"
+            )
+            self.error(
+                "E0106",
+                f"RETURN with a value in {what}",
+                s.value.span,
+                *(
+                    [help_(f"declare the result: PROC {self.proc.name}(...) -> {value.type}")]
+                    if self.proc
+                    else []
+                ),
+            )
             self.emit(nodes.Return(None, s.span))
             return
-        self.check_assignable(value, s.value, result, s.value.span, "E0106", "the PROC's result",
-                              lambda: [note(f"'{self.proc.name}' is declared to return {self.proc.result_written}",
-                                            self.proc.span)],
-                              self.proc.result_written)
+        self.check_assignable(
+            value,
+            s.value,
+            result,
+            s.value.span,
+            "E0106",
+            "the PROC's result",
+            lambda: [
+                note(
+                    f"'{self.proc.name}' is declared to return {self.proc.result_written}",
+                    self.proc.span,
+                )
+            ],
+            self.proc.result_written,
+        )
         self.emit(nodes.Return(value, s.span))
 
     def condition(self, e: ast.Expr) -> nodes.Operand:
         value = self.expr(e, BOOL)
         if not isinstance(value.type, (Bool, Error)):
-            self.error("E0203", f"a condition must be BOOL, but this is {value.type}", e.span,
-                       help_("compare it, e.g. `x > 0`"))
+            self.error(
+                "E0203",
+                f"a condition must be BOOL, but this is {value.type}",
+                e.span,
+                help_("compare it, e.g. `x > 0`"),
+            )
         return value
 
     # --- expressions --------------------------------------------------------------------------
@@ -229,4 +320,6 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules):
 
 
 def _article(kind: str) -> str:
-    return {"PARAM": "a PARAM", "INPUT": "an INPUT", "OUTPUT": "an OUTPUT", "STATE": "a STATE"}[kind]
+    return {"PARAM": "a PARAM", "INPUT": "an INPUT", "OUTPUT": "an OUTPUT", "STATE": "a STATE"}[
+        kind
+    ]

@@ -1,8 +1,6 @@
 """Lowering of calls: built-in functions (typed by ir/builtins.py) and PROC calls, with argument
 binding (E0204) and the unit variables of a generic PROC solved per call (ir/unify.py)."""
 
-
-from aerolang.diagnostics import help_, note
 from aerolang.frontend import ast
 from aerolang.ir import builtins, nodes
 from aerolang.ir.context import ProcSig
@@ -11,6 +9,8 @@ from aerolang.ir.types import ERROR, I32, Error, Float, Int, List, Pool, Type
 from aerolang.ir.unify import solve_unit_variables
 from aerolang.ir.units import Unit
 
+from aerolang.diagnostics import help_, note
+
 
 class CallLowering:
     """Mixed into BodyLowerer."""
@@ -18,11 +18,19 @@ class CallLowering:
     def call(self, e: ast.Call, hint: Type | None, want_value: bool) -> nodes.Operand | None:
         if e.receiver is None and e.func in builtins.ARITY:
             if not want_value:
-                self.error("E0203", f"the result of {e.func}() is not used", e.span,
-                           help_("a call on its own line must be a PROC call"))
+                self.error(
+                    "E0203",
+                    f"the result of {e.func}() is not used",
+                    e.span,
+                    help_("a call on its own line must be a PROC call"),
+                )
             return self.builtin(e, hint)
         if self.mode == "const":
-            self.error("E0200", f"'{e.func}' is not a built-in function; constant expressions cannot call PROCs", e.func_span)
+            self.error(
+                "E0200",
+                f"'{e.func}' is not a built-in function; constant expressions cannot call PROCs",
+                e.func_span,
+            )
             return None
         sig, path = self.find_proc(e)
         if sig is None:
@@ -37,8 +45,12 @@ class CallLowering:
             return None
         operands, result_type = result
         if want_value and sig.result is None:
-            self.error("E0205", f"PROC '{sig.name}' returns nothing, but a value is needed here", e.span,
-                       note(f"'{sig.name}' is declared here", sig.span))
+            self.error(
+                "E0205",
+                f"PROC '{sig.name}' returns nothing, but a value is needed here",
+                e.span,
+                note(f"'{sig.name}' is declared here", sig.span),
+            )
             return None
         dest = self.temp(result_type) if sig.result is not None else None
         self.emit(nodes.ProcCall(dest, path, sig.component, sig.name, tuple(operands), e.span))
@@ -49,7 +61,9 @@ class CallLowering:
         if e.receiver is None:
             sig = self.component.procs.get(e.func) if self.component else None
             if sig is None:
-                self._undefined(e.func, e.func_span, " (not a PROC of this component or a built-in function)")
+                self._undefined(
+                    e.func, e.func_span, " (not a PROC of this component or a built-in function)"
+                )
             return sig, ()
         sym = self.lookup(e.receiver.name)
         if sym is None or sym.kind != "instance":
@@ -58,7 +72,11 @@ class CallLowering:
         sub = self.m.components.get(sym.component)
         sig = sub.procs.get(e.func) if sub else None
         if sig is None and sub is not None:
-            self._undefined(f"{e.receiver.name}.{e.func}", e.func_span, f" ({sym.component} has no PROC '{e.func}')")
+            self._undefined(
+                f"{e.receiver.name}.{e.func}",
+                e.func_span,
+                f" ({sym.component} has no PROC '{e.func}')",
+            )
         return sig, (e.receiver.name,)
 
     def bind_arguments(self, e: ast.Call, sig: ProcSig) -> list[ast.Argument] | None:
@@ -72,14 +90,23 @@ class CallLowering:
                     self.error("E0204", "a positional argument cannot follow a named one", a.span)
                     ok = False
                 elif i >= len(names):
-                    self.error("E0204", f"'{sig.name}' takes {len(names)} argument{'s' * (len(names) != 1)} but "
-                               f"{len(e.args)} were given", a.span, note(f"'{sig.name}' is declared here", sig.span))
+                    self.error(
+                        "E0204",
+                        f"'{sig.name}' takes {len(names)} argument{'s' * (len(names) != 1)} but "
+                        f"{len(e.args)} were given",
+                        a.span,
+                        note(f"'{sig.name}' is declared here", sig.span),
+                    )
                     return None
                 else:
                     bound[names[i]] = a
             elif a.name not in names:
-                self.error("E0204", f"'{sig.name}' has no parameter named '{a.name}'", a.span,
-                           note(f"its parameters are: {', '.join(names) or 'none'}", sig.span))
+                self.error(
+                    "E0204",
+                    f"'{sig.name}' has no parameter named '{a.name}'",
+                    a.span,
+                    note(f"its parameters are: {', '.join(names) or 'none'}", sig.span),
+                )
                 ok = False
             elif a.name in bound:
                 self.error("E0204", f"argument '{a.name}' is given twice", a.span)
@@ -88,8 +115,13 @@ class CallLowering:
                 bound[a.name] = a
         missing = [n for n in names if n not in bound]
         if missing and ok:
-            self.error("E0204", f"missing argument{'s' * (len(missing) > 1)} {', '.join(repr(m) for m in missing)} "
-                       f"in the call to '{sig.name}'", e.span, note(f"'{sig.name}' is declared here", sig.span))
+            self.error(
+                "E0204",
+                f"missing argument{'s' * (len(missing) > 1)} {', '.join(repr(m) for m in missing)} "
+                f"in the call to '{sig.name}'",
+                e.span,
+                note(f"'{sig.name}' is declared here", sig.span),
+            )
             return None
         return [bound[n] for n in names] if ok else None
 
@@ -101,25 +133,45 @@ class CallLowering:
         for i in order:
             param = sig.params[i]
             expect = _substitute(param.type, binding)
-            values[i] = self.expr(args[i].value, expect if not _has_vars(expect) else precision_only(expect))
+            values[i] = self.expr(
+                args[i].value, expect if not _has_vars(expect) else precision_only(expect)
+            )
             if sig.unit_vars:  # literals only reach here once the typed arguments have spoken
-                binding = solve_unit_variables([(p.type, v.type if v is not None else None)
-                                                for p, v in zip(sig.params, values)])
+                binding = solve_unit_variables(
+                    [
+                        (p.type, v.type if v is not None else None)
+                        for p, v in zip(sig.params, values)
+                    ]
+                )
         ok = True
         for i, (param, value) in enumerate(zip(sig.params, values)):
             expect = _substitute(param.type, binding)
             if _has_vars(expect):
                 if isinstance(value.type, Float) and isinstance(expect, Float):
-                    self.error("E0101", f"cannot infer the unit variables of '{sig.name}' from this argument",
-                               args[i].span, note(f"parameter '{param.name}' is declared {param.written}", sig.span))
+                    self.error(
+                        "E0101",
+                        f"cannot infer the unit variables of '{sig.name}' from this argument",
+                        args[i].span,
+                        note(f"parameter '{param.name}' is declared {param.written}", sig.span),
+                    )
                     ok = False
                 continue
-            if not self.check_assignable(value, args[i].value, expect, args[i].span, "E0101",
-                                         f"argument '{param.name}'",
-                                         lambda: [note(f"parameter '{param.name}' of '{sig.name}' is declared "
-                                                       f"{param.written}" + (f" = {expect}" if sig.unit_vars else ""),
-                                                       sig.span)],
-                                         None if sig.unit_vars else param.written):
+            if not self.check_assignable(
+                value,
+                args[i].value,
+                expect,
+                args[i].span,
+                "E0101",
+                f"argument '{param.name}'",
+                lambda param=param, expect=expect: [
+                    note(
+                        f"parameter '{param.name}' of '{sig.name}' is declared "
+                        f"{param.written}" + (f" = {expect}" if sig.unit_vars else ""),
+                        sig.span,
+                    )
+                ],
+                None if sig.unit_vars else param.written,
+            ):
                 ok = False
         if not ok:
             return None
@@ -129,8 +181,12 @@ class CallLowering:
     def builtin(self, e: ast.Call, hint: Type | None) -> nodes.Operand:
         arity = builtins.ARITY[e.func]
         if len(e.args) != arity or any(a.name is not None for a in e.args):
-            self.error("E0204", f"{e.func}() takes {arity} positional argument{'s' * (arity != 1)}, "
-                       f"but {len(e.args)} {'was' if len(e.args) == 1 else 'were'} given", e.span)
+            self.error(
+                "E0204",
+                f"{e.func}() takes {arity} positional argument{'s' * (arity != 1)}, "
+                f"but {len(e.args)} {'was' if len(e.args) == 1 else 'were'} given",
+                e.span,
+            )
             for a in e.args:
                 self.expr(a.value, None)
             return nodes.Const(0, ERROR)
@@ -149,24 +205,34 @@ class CallLowering:
         else:
             arg_hint = precision_only(hint) if e.func not in ("is_nan", "is_finite") else None
             if isinstance(arg_hint, Int) and e.func in builtins.FLOAT_ONLY:
-                arg_hint = Float(32)  # an I32 context cannot make sqrt(4) integral: that is a type error later
+                arg_hint = Float(
+                    32
+                )  # an I32 context cannot make sqrt(4) integral: that is a type error later
             for i, x in enumerate(exprs):
                 values[i] = self.expr(x, arg_hint)
         args = [builtins.Arg(v.type, x.span, self.text(x.span)) for v, x in zip(values, exprs)]
 
         def unit_check(code, a, b, what):
             ia, ib = (next(i for i, x in enumerate(args) if x is arg) for arg in (a, b))
-            if isinstance(a.type, Float) and isinstance(b.type, Float) and a.type.bits != b.type.bits:
+            if (
+                isinstance(a.type, Float)
+                and isinstance(b.type, Float)
+                and a.type.bits != b.type.bits
+            ):
                 self.error("E0203", f"{what} mix F{a.type.bits} and F{b.type.bits}", b.span)
                 return
             if isinstance(a.type, Float) and isinstance(b.type, Float):
-                self.require_same_unit(code, (values[ia], exprs[ia]), (values[ib], exprs[ib]), b.span, what)
+                self.require_same_unit(
+                    code, (values[ia], exprs[ia]), (values[ib], exprs[ib]), b.span, what
+                )
             elif type(a.type) is not type(b.type):
                 self.error("E0203", f"{what} mix {a.type} and {b.type}", b.span)
 
         def report(code, message, span, *notes):
             """Add where the offending argument's unit was declared."""
-            declared = [n for v, x in zip(values, exprs) if x.span == span for n in self.operand_notes(x, v)]
+            declared = [
+                n for v, x in zip(values, exprs) if x.span == span for n in self.operand_notes(x, v)
+            ]
             self.error(code, message, span, *declared, *notes)
 
         result = builtins.result_type(e.func, args, e.span, report, unit_check)

@@ -4,15 +4,22 @@ it is built (T-MUL/T-DIV give units of products and quotients)."""
 import difflib
 from fractions import Fraction
 
-from aerolang.diagnostics import help_, note
 from aerolang.frontend import ast
 from aerolang.ir import nodes
-from aerolang.ir.lowering.literals import ARITH, COMPARE, has_float_literal, partner_hint, precision_only
+from aerolang.ir.lowering.literals import (
+    ARITH,
+    COMPARE,
+    has_float_literal,
+    partner_hint,
+    precision_only,
+)
 from aerolang.ir.lowering.symbols import Symbol
 from aerolang.ir.numbers import literal_value
 from aerolang.ir.semantics import I32_MAX, I32_MIN
 from aerolang.ir.types import BOOL, ERROR, I32, Bool, Error, Float, Int, List, Pool, Type
 from aerolang.ir.units import ONE, format_unit
+
+from aerolang.diagnostics import help_, note
 from aerolang.source import Span
 
 I32_MIN_MAGNITUDE = -I32_MIN
@@ -73,9 +80,13 @@ class ExpressionLowering:
             return nodes.Const(value, Float(hint.bits, unit))
         if unit is None and e.text.isdigit() and not isinstance(hint, Float):
             if not -I32_MIN_MAGNITUDE <= (-value if negated else value) <= I32_MAX:
-                self.error("E0203", f"the integer {'-' if negated else ''}{e.text} does not fit in I32 "
-                           f"({-I32_MIN_MAGNITUDE}..{I32_MAX})", e.span,
-                           help_(f"write it as a float, {e.text}.0, if a float is meant"))
+                self.error(
+                    "E0203",
+                    f"the integer {'-' if negated else ''}{e.text} does not fit in I32 "
+                    f"({-I32_MIN_MAGNITUDE}..{I32_MAX})",
+                    e.span,
+                    help_(f"write it as a float, {e.text}.0, if a float is meant"),
+                )
                 return nodes.Const(0, ERROR)
             return nodes.Const(int(value), I32)
         return nodes.Const(value, Float(32, unit or ONE))
@@ -98,7 +109,11 @@ class ExpressionLowering:
             field = sub.fields.get(e.member) if sub else None
             if field is None:
                 if sub is not None:
-                    self._undefined(f"{e.base.name}.{e.member}", e.member_span, f" ({sym.component} has no field '{e.member}')")
+                    self._undefined(
+                        f"{e.base.name}.{e.member}",
+                        e.member_span,
+                        f" ({sym.component} has no field '{e.member}')",
+                    )
                 return None, None
             return nodes.FieldRef((e.base.name,), e.member, field.kind, field.type), field.symbol
         sym = self.lookup(e.name)
@@ -106,12 +121,20 @@ class ExpressionLowering:
             self._undefined(e.name, e.span)
             return None, None
         if sym.kind == "instance":
-            self.error("E0203", f"'{e.name}' is a sub-instance, not a value", e.span,
-                       help_(f"read one of its OUTPUTs: {e.name}.<output>"))
+            self.error(
+                "E0203",
+                f"'{e.name}' is a sub-instance, not a value",
+                e.span,
+                help_(f"read one of its OUTPUTs: {e.name}.<output>"),
+            )
             return None, None
         if self.mode == "const" and sym.kind != "const":
-            self.error("E0200", f"'{e.name}' is not a constant", e.span,
-                       help_("constant expressions may use literals, CONSTs and built-in functions only"))
+            self.error(
+                "E0200",
+                f"'{e.name}' is not a constant",
+                e.span,
+                help_("constant expressions may use literals, CONSTs and built-in functions only"),
+            )
             return None, None
         return sym.operand, sym
 
@@ -119,14 +142,22 @@ class ExpressionLowering:
         if sym is None:
             self._undefined(base.name, base.span)
         else:
-            self.error("E0203", f"'{base.name}' is {sym.written}, not a sub-instance: it has no members", base.span,
-                       note(f"'{base.name}' is declared here", sym.span))
+            self.error(
+                "E0203",
+                f"'{base.name}' is {sym.written}, not a sub-instance: it has no members",
+                base.span,
+                note(f"'{base.name}' is declared here", sym.span),
+            )
 
     def _undefined(self, name: str, span: Span, detail: str = "") -> None:
         candidates = list(self.m.visible_names(self.component, self.scopes))
         close = difflib.get_close_matches(name, candidates, n=1)
-        self.error("E0200", f"undefined name '{name}'{detail}", span,
-                   *([help_(f"did you mean '{close[0]}'?")] if close else []))
+        self.error(
+            "E0200",
+            f"undefined name '{name}'{detail}",
+            span,
+            *([help_(f"did you mean '{close[0]}'?")] if close else []),
+        )
 
     def pool_access(self, e: ast.Index) -> tuple[nodes.Variable | None, nodes.Operand | None]:
         pool, _ = self.variable(e.base)
@@ -134,11 +165,23 @@ class ExpressionLowering:
         if pool is None:
             return None, None
         if not isinstance(pool.type, (Pool, List)):
-            self.error("E0203", f"'{self.text(e.base.span)}' is {pool.type}, not a POOL; it cannot be indexed", e.base.span)
+            self.error(
+                "E0203",
+                f"'{self.text(e.base.span)}' is {pool.type}, not a POOL; it cannot be indexed",
+                e.base.span,
+            )
             return None, None
         if not isinstance(index.type, (Int, Error)):
-            self.error("E0203", f"a POOL index must be I32, but this is {index.type}", e.index.span,
-                       *([help_(f"convert with I32({self.text(e.index.span)})")] if isinstance(index.type, Float) else []))
+            self.error(
+                "E0203",
+                f"a POOL index must be I32, but this is {index.type}",
+                e.index.span,
+                *(
+                    [help_(f"convert with I32({self.text(e.index.span)})")]
+                    if isinstance(index.type, Float)
+                    else []
+                ),
+            )
         return pool, index
 
     def unary(self, e: ast.Unary, hint: Type | None) -> nodes.Operand:
@@ -200,18 +243,26 @@ class ExpressionLowering:
         self.emit(nodes.BinOp(dest, ARITH.get(op) or COMPARE[op], left, right, e.op_span))
         return dest
 
-    def binary_type(self, e: ast.Binary, op: str, left: nodes.Operand, right: nodes.Operand) -> Type:
+    def binary_type(
+        self, e: ast.Binary, op: str, left: nodes.Operand, right: nodes.Operand
+    ) -> Type:
         lt, rt = left.type, right.type
         if op in ("==", "!=") and isinstance(lt, Bool) and isinstance(rt, Bool):
             return BOOL
         for t, side in ((lt, e.left), (rt, e.right)):
             if not isinstance(t, (Float, Int)):
-                self.error("E0203", f"'{op}' takes numbers, but {self.text(side.span)} is {t}", side.span)
+                self.error(
+                    "E0203", f"'{op}' takes numbers, but {self.text(side.span)} is {t}", side.span
+                )
                 return ERROR
         if op == "%":
             if not (isinstance(lt, Int) and isinstance(rt, Int)):
-                self.error("E0203", "'%' is defined on I32 only", e.op_span,
-                           note(f"the operands are {lt} and {rt}"))
+                self.error(
+                    "E0203",
+                    "'%' is defined on I32 only",
+                    e.op_span,
+                    note(f"the operands are {lt} and {rt}"),
+                )
                 return ERROR
             return I32
         if type(lt) is not type(rt) or (isinstance(lt, Float) and lt.bits != rt.bits):
@@ -221,26 +272,42 @@ class ExpressionLowering:
             return BOOL if op in COMPARE else I32
         if op in ("*", "/"):
             return Float(lt.bits, lt.unit * rt.unit if op == "*" else lt.unit / rt.unit)
-        if not self.require_same_unit("E0100", (left, e.left), (right, e.right), e.op_span, f"'{op}'"):
+        if not self.require_same_unit(
+            "E0100", (left, e.left), (right, e.right), e.op_span, f"'{op}'"
+        ):
             return ERROR
         return BOOL if op in COMPARE else lt
 
     def power(self, e: ast.Power, hint: Type | None) -> nodes.Operand:
         base = self.expr(e.base, precision_only(hint))
         exponent = self.m.constant_rational(e.exponent)
-        if exponent is not None and not (abs(exponent.numerator) <= MAX_EXPONENT and exponent.denominator <= MAX_EXPONENT):
-            self.error("E0105", f"the exponent {exponent} is too large (at most {MAX_EXPONENT} in numerator and "
-                       "denominator)", e.exponent.span)
+        if exponent is not None and not (
+            abs(exponent.numerator) <= MAX_EXPONENT and exponent.denominator <= MAX_EXPONENT
+        ):
+            self.error(
+                "E0105",
+                f"the exponent {exponent} is too large (at most {MAX_EXPONENT} in numerator and "
+                "denominator)",
+                e.exponent.span,
+            )
             return nodes.Const(0, ERROR)
         if exponent is None:
-            self.error("E0105", "the exponent must be a constant integer or rational", e.exponent.span,
-                       help_("write e.g. x^2, x^-1 or x^(1/2); for a variable power use exp(y * log(x))"))
+            self.error(
+                "E0105",
+                "the exponent must be a constant integer or rational",
+                e.exponent.span,
+                help_("write e.g. x^2, x^-1 or x^(1/2); for a variable power use exp(y * log(x))"),
+            )
             return nodes.Const(0, ERROR)
         if isinstance(base.type, Error):
             return base
         if isinstance(base.type, Int):
             if exponent.denominator != 1 or exponent < 0:
-                self.error("E0203", "an I32 may be raised only to a non-negative integer power", e.exponent.span)
+                self.error(
+                    "E0203",
+                    "an I32 may be raised only to a non-negative integer power",
+                    e.exponent.span,
+                )
                 return nodes.Const(0, ERROR)
         elif not isinstance(base.type, Float):
             self.error("E0203", f"'^' takes a number, but this is {base.type}", e.base.span)
@@ -293,8 +360,12 @@ class ExpressionLowering:
 
     def require_dimensionless_for_pow(self, t: Float, span: Span) -> None:
         if not t.unit.is_dimensionless:
-            self.error("E0105", f"a power with a denominator other than 2 is computed as exp(r*log(x)) and needs "
-                       f"a dimensionless base, but the base has unit {format_unit(t.unit)}", span)
+            self.error(
+                "E0105",
+                f"a power with a denominator other than 2 is computed as exp(r*log(x)) and needs "
+                f"a dimensionless base, but the base has unit {format_unit(t.unit)}",
+                span,
+            )
 
     def convert(self, e: ast.ConvertTo, hint: Type | None) -> nodes.Operand:
         target = self.m.units.resolve(e.unit, self.diags, self.unit_vars)
@@ -302,28 +373,44 @@ class ExpressionLowering:
         if target is None or isinstance(x.type, Error):
             return nodes.Const(0, ERROR)
         if not isinstance(x.type, Float):
-            self.error("E0203", f"TO converts a float quantity, but this is {x.type}", e.operand.span)
+            self.error(
+                "E0203", f"TO converts a float quantity, but this is {x.type}", e.operand.span
+            )
             return nodes.Const(0, ERROR)
         if not x.type.unit.same_dimension(target):
-            self.error("E0103", f"cannot convert {format_unit(x.type.unit)} to {format_unit(target)}: "
-                       "they are different dimensions", e.span, *self.operand_notes(e.operand, x),
-                       help_("TO changes the scale of a quantity, never its dimension"))
+            self.error(
+                "E0103",
+                f"cannot convert {format_unit(x.type.unit)} to {format_unit(target)}: "
+                "they are different dimensions",
+                e.span,
+                *self.operand_notes(e.operand, x),
+                help_("TO changes the scale of a quantity, never its dimension"),
+            )
             return nodes.Const(0, ERROR)
         factor = x.type.unit.scale / target.scale
         result = Float(x.type.bits, target)
         if isinstance(x, nodes.Const) and factor.rational is not None:
-            return nodes.Const(Fraction(x.value) * factor.rational, result)  # exact, rounded once later
+            return nodes.Const(
+                Fraction(x.value) * factor.rational, result
+            )  # exact, rounded once later
         dest = self.temp(result)
         self.emit(nodes.Convert(dest, x, factor, e.span))
         return dest
 
     def cast(self, e: ast.Cast, hint: Type | None) -> nodes.Operand:
-        float_literals = e.kind in ("F32", "F64") and self.is_open(e.operand) and has_float_literal(e.operand)
+        float_literals = (
+            e.kind in ("F32", "F64") and self.is_open(e.operand) and has_float_literal(e.operand)
+        )
         x = self.expr(e.operand, Float(int(e.kind[1:])) if float_literals else None)
         if isinstance(x.type, Error):
             return x
         if e.kind == "BOOL":
-            self.error("E0203", "there is no conversion to BOOL", e.span, help_("compare instead, e.g. x != 0"))
+            self.error(
+                "E0203",
+                "there is no conversion to BOOL",
+                e.span,
+                help_("compare instead, e.g. x != 0"),
+            )
             return nodes.Const(False, BOOL)
         if e.kind == "I32":
             if isinstance(x.type, Int):
@@ -332,8 +419,12 @@ class ExpressionLowering:
                 self.error("E0203", f"I32() converts a float, not {x.type}", e.operand.span)
                 return nodes.Const(0, ERROR)
             if not x.type.unit.is_dimensionless:
-                self.error("E0104", f"I32() needs a dimensionless value, but this has unit {format_unit(x.type.unit)}",
-                           e.operand.span, help_("divide by a unit value first, e.g. I32(x / 1[m])"))
+                self.error(
+                    "E0104",
+                    f"I32() needs a dimensionless value, but this has unit {format_unit(x.type.unit)}",
+                    e.operand.span,
+                    help_("divide by a unit value first, e.g. I32(x / 1[m])"),
+                )
                 return nodes.Const(0, ERROR)
             result: Type = I32
         else:

@@ -35,7 +35,9 @@ class OpenLiterals:
                 return self(a) and self(b)
             case ast.Power(base=b):
                 return self(b)
-            case ast.Call(receiver=None, func=f, args=args) if f in builtins.ARITY and f not in NOT_OPEN_CALLS:
+            case ast.Call(receiver=None, func=f, args=args) if (
+                f in builtins.ARITY and f not in NOT_OPEN_CALLS
+            ):
                 return all(a.name is None and self(a.value) for a in args)
         return False
 

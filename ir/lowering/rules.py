@@ -4,12 +4,13 @@ notes that say where each operand's unit was declared."""
 
 from collections.abc import Callable
 
-from aerolang.diagnostics import Note, help_, note
 from aerolang.frontend import ast
 from aerolang.ir import nodes
 from aerolang.ir.lowering.symbols import Symbol
 from aerolang.ir.types import Error, Float, Int, List, Pool, Type
 from aerolang.ir.units import Unit, format_unit
+
+from aerolang.diagnostics import Note, help_, note
 from aerolang.source import Span
 
 
@@ -19,7 +20,9 @@ class TypingRules:
     def mixed_precision(self, e: ast.Binary, lt: Type, rt: Type) -> None:
         if isinstance(lt, Float) and isinstance(rt, Float):
             lo, hi = (e.left, e.right) if lt.bits == 32 else (e.right, e.left)
-            fix = help_(f"convert explicitly: F64({self.text(lo.span)}), or F32({self.text(hi.span)})")
+            fix = help_(
+                f"convert explicitly: F64({self.text(lo.span)}), or F32({self.text(hi.span)})"
+            )
         else:
             i_side = e.left if isinstance(lt, Int) else e.right
             bits = rt.bits if isinstance(rt, Float) else lt.bits
@@ -32,20 +35,39 @@ class TypingRules:
         if lu == ru:
             return True
         notes = self.operand_notes(left_ast, left) + self.operand_notes(right_ast, right)
-        shown_left, shown_right = self.shown_unit(lu, self.written_unit(left_ast)), self.shown_unit(ru, self.written_unit(right_ast))
+        shown_left, shown_right = (
+            self.shown_unit(lu, self.written_unit(left_ast)),
+            self.shown_unit(ru, self.written_unit(right_ast)),
+        )
         if lu.same_dimension(ru):
-            self.error("E0102", f"{shown_left} and {shown_right} have the same dimension but different "
-                       f"scales in {what}", span, *notes,
-                       help_(f"convert one side: {_grouped(self.text(right_ast.span))} TO {self.unit_text(left_ast, lu)}"))
+            self.error(
+                "E0102",
+                f"{shown_left} and {shown_right} have the same dimension but different "
+                f"scales in {what}",
+                span,
+                *notes,
+                help_(
+                    f"convert one side: {_grouped(self.text(right_ast.span))} TO {self.unit_text(left_ast, lu)}"
+                ),
+            )
         else:
-            self.error(code, f"unit mismatch: {shown_left} is not compatible with {shown_right}", span, *notes)
+            self.error(
+                code,
+                f"unit mismatch: {shown_left} is not compatible with {shown_right}",
+                span,
+                *notes,
+            )
         return False
 
     @staticmethod
     def shown_unit(unit: Unit, written: str | None) -> str:
         """Canonical SI form, with the user's spelling beside it when that differs: `kg*m/s^2 (N)`."""
         canonical = format_unit(unit)
-        return canonical if written is None or written.replace(" ", "") == canonical else f"{canonical} ({written})"
+        return (
+            canonical
+            if written is None or written.replace(" ", "") == canonical
+            else f"{canonical} ({written})"
+        )
 
     def unit_text(self, e: ast.Expr, unit: Unit) -> str:
         """How to write `unit` in a fix: the user's own spelling where one is at hand."""
@@ -65,7 +87,13 @@ class TypingRules:
         if isinstance(e, (ast.Name, ast.Member)):
             _, sym = (None, self.lookup(e.name)) if isinstance(e, ast.Name) else self.variable(e)
             if sym is not None:
-                return [note(f"'{self.text(e.span)}' is declared {sym.written}" + _canonical_suffix(sym.written, t), sym.span)]
+                return [
+                    note(
+                        f"'{self.text(e.span)}' is declared {sym.written}"
+                        + _canonical_suffix(sym.written, t),
+                        sym.span,
+                    )
+                ]
         unit = format_unit(t.unit) if isinstance(t, Float) else str(t)
         return [note(f"'{self.text(e.span)}' has unit {unit}")]
 
@@ -74,9 +102,17 @@ class TypingRules:
             return []
         return [note(f"'{self.text(target.span)}' is declared {sym.written}", sym.span)]
 
-    def check_assignable(self, value: nodes.Operand, value_ast: ast.Expr, target: Type, span: Span,
-                         unit_code: str, target_desc: str, notes: Callable[[], list[Note]],
-                         written: str | None = None) -> bool:
+    def check_assignable(
+        self,
+        value: nodes.Operand,
+        value_ast: ast.Expr,
+        target: Type,
+        span: Span,
+        unit_code: str,
+        target_desc: str,
+        notes: Callable[[], list[Note]],
+        written: str | None = None,
+    ) -> bool:
         """Is `value` assignable to `target`? `notes` gives the notes of a failure, built only for one
         (most values pass). `written` is the target's type as the user wrote it, so a fix can use
         their unit spelling (`TO ft`, not `TO 0.3048*m`)."""
@@ -85,27 +121,55 @@ class TypingRules:
             return True
         if isinstance(vt, Float) and isinstance(target, Float):
             if vt.bits != target.bits:
-                self.error("E0203", f"{target_desc} is F{target.bits} but the value is F{vt.bits}", span, *notes(),
-                           help_(f"convert explicitly: F{target.bits}({self.text(value_ast.span)})"))
+                self.error(
+                    "E0203",
+                    f"{target_desc} is F{target.bits} but the value is F{vt.bits}",
+                    span,
+                    *notes(),
+                    help_(f"convert explicitly: F{target.bits}({self.text(value_ast.span)})"),
+                )
                 return False
             if vt.unit == target.unit:
                 return True
-            value_notes = self.operand_notes(value_ast, value) if not isinstance(value_ast, ast.Number) else []
+            value_notes = (
+                self.operand_notes(value_ast, value)
+                if not isinstance(value_ast, ast.Number)
+                else []
+            )
             shown_value = self.shown_unit(vt.unit, self.written_unit(value_ast))
             shown_target = self.shown_unit(target.unit, _written_unit(written))
             if vt.unit.same_dimension(target.unit):
-                self.error("E0102", f"{shown_value} and {shown_target} have the same dimension "
-                           f"but different scales", span, *notes(), *value_notes,
-                           help_(f"convert: {_grouped(self.text(value_ast.span))} TO {_written_unit(written) or format_unit(target.unit)}"))
+                self.error(
+                    "E0102",
+                    f"{shown_value} and {shown_target} have the same dimension "
+                    f"but different scales",
+                    span,
+                    *notes(),
+                    *value_notes,
+                    help_(
+                        f"convert: {_grouped(self.text(value_ast.span))} TO {_written_unit(written) or format_unit(target.unit)}"
+                    ),
+                )
             else:
                 expected = "dimensionless" if target.unit.is_one else shown_target
-                self.error(unit_code, f"unit mismatch: {shown_value} is not {expected}", span,
-                           *notes(), *value_notes, *self.expression_note(value_ast))
+                self.error(
+                    unit_code,
+                    f"unit mismatch: {shown_value} is not {expected}",
+                    span,
+                    *notes(),
+                    *value_notes,
+                    *self.expression_note(value_ast),
+                )
             return False
         if type(vt) is type(target) and not isinstance(vt, (Pool, List)):
             return True
-        self.error("E0203", f"{target_desc} is {target} but the value is {vt}", span, *notes(),
-                   *self.conversion_help(vt, target, value_ast))
+        self.error(
+            "E0203",
+            f"{target_desc} is {target} but the value is {vt}",
+            span,
+            *notes(),
+            *self.conversion_help(vt, target, value_ast),
+        )
         return False
 
     def expression_note(self, e: ast.Expr) -> list[Note]:

@@ -4,6 +4,7 @@ from dataclasses import dataclass
 
 from aerolang.ir import nodes
 from aerolang.ir.types import Type
+
 from aerolang.source import Span
 
 

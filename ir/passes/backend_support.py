@@ -2,10 +2,11 @@
 indent blocks more than 100 levels deep nor nest more than 20 loops (recursion in C is reported by
 recursion.py)."""
 
-from aerolang.diagnostics import Diagnostics, help_
 from aerolang.ir import nodes
 from aerolang.ir.types import List
 from aerolang.ir.walk import bodies
+
+from aerolang.diagnostics import Diagnostics, help_
 
 # Nested IF/FOR/WHILE bodies inside a PROC or LOOP: the method body itself is already two
 # indentation levels deep (class, def), and Python allows 100, less some room for `else:` arms.
@@ -19,16 +20,24 @@ def check(module: nodes.Module, diags: Diagnostics, target: str | None) -> None:
         for comp in module.components:
             for f in comp.fields:
                 if isinstance(f.type, List):
-                    diags.error("E0400", f"the C backend does not support LIST ('{f.name}')", f.span,
-                                help_("use a POOL<T, N> with a constant size"))
+                    diags.error(
+                        "E0400",
+                        f"the C backend does not support LIST ('{f.name}')",
+                        f.span,
+                        help_("use a POOL<T, N> with a constant size"),
+                    )
     if target == "py":
         for comp in module.components:
             for _, body in bodies(comp):
                 problem = _too_deep(body, 0, 0)
                 if problem is not None:
                     message, instr = problem
-                    diags.error("E0400", f"the Python backend cannot {message}", instr.span,
-                                help_("move the inner blocks into a PROC; the C backend has no such limit"))
+                    diags.error(
+                        "E0400",
+                        f"the Python backend cannot {message}",
+                        instr.span,
+                        help_("move the inner blocks into a PROC; the C backend has no such limit"),
+                    )
                     return
 
 
@@ -37,11 +46,16 @@ def _too_deep(block: nodes.Block, depth: int, loops: int) -> tuple[str, nodes.In
     are emitted beside their statement, and ELIF arms beside the IF, so only bodies nest."""
     for instr in block.body:
         if depth > PYTHON_MAX_BLOCK_DEPTH:
-            return (f"nest blocks {depth} deep (at most {PYTHON_MAX_BLOCK_DEPTH}: Python allows 100 levels of "
-                    "indentation)"), instr
+            return (
+                f"nest blocks {depth} deep (at most {PYTHON_MAX_BLOCK_DEPTH}: Python allows 100 levels of "
+                "indentation)"
+            ), instr
         inner_loops = loops + isinstance(instr, (nodes.For, nodes.While))
         if inner_loops > PYTHON_MAX_LOOP_DEPTH:
-            return f"nest loops {inner_loops} deep (CPython compiles at most {PYTHON_MAX_LOOP_DEPTH})", instr
+            return (
+                f"nest loops {inner_loops} deep (CPython compiles at most {PYTHON_MAX_LOOP_DEPTH})",
+                instr,
+            )
         for inner in _bodies(instr):
             found = _too_deep(inner, depth + 1, inner_loops)
             if found is not None:

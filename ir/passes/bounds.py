@@ -6,11 +6,12 @@ at run time by the backends."""
 
 from dataclasses import dataclass
 
-from aerolang.diagnostics import Diagnostics, help_, note
 from aerolang.ir import nodes
 from aerolang.ir.semantics import I32_MAX, I32_MIN
 from aerolang.ir.types import Int, Pool
 from aerolang.ir.walk import bodies, nested_blocks
+
+from aerolang.diagnostics import Diagnostics, help_, note
 
 
 @dataclass(frozen=True, slots=True)
@@ -69,17 +70,29 @@ class IndexRanges:
             self.body_defs[id(body)], self.body_locals[id(body)] = {}, {}
             self._record(body, self.body_defs[id(body)], self.body_locals[id(body)], ())
 
-    def _record(self, block: nodes.Block, defs: dict, local_values: dict, fors: tuple[nodes.For, ...]) -> None:
+    def _record(
+        self, block: nodes.Block, defs: dict, local_values: dict, fors: tuple[nodes.For, ...]
+    ) -> None:
         for i in block.body:
             match i:
-                case nodes.BinOp(dest=d) | nodes.UnOp(dest=d) | nodes.Call(dest=d) | nodes.Cast(dest=d) | nodes.Load(dest=d):
+                case (
+                    nodes.BinOp(dest=d)
+                    | nodes.UnOp(dest=d)
+                    | nodes.Call(dest=d)
+                    | nodes.Cast(dest=d)
+                    | nodes.Load(dest=d)
+                ):
                     defs[d.id] = i
                 case nodes.Declare(local=v, value=value):
-                    local_values.setdefault(v.name, []).append(Assigned(value, defs, local_values, fors))
+                    local_values.setdefault(v.name, []).append(
+                        Assigned(value, defs, local_values, fors)
+                    )
                 case nodes.Copy(dest=nodes.Local(name=n), value=value):
                     local_values.setdefault(n, []).append(Assigned(value, defs, local_values, fors))
                 case nodes.Copy(dest=nodes.FieldRef(path=(), name=n), value=value):
-                    self.state_values.setdefault(n, []).append(Assigned(value, defs, local_values, fors))
+                    self.state_values.setdefault(n, []).append(
+                        Assigned(value, defs, local_values, fors)
+                    )
                 case nodes.For():
                     self._record(i.bounds_block, defs, local_values, fors)
                     self._record(i.body, defs, local_values, (*fors, i))
@@ -109,7 +122,9 @@ class IndexRanges:
                 # fixpoint: unknown. The guard also keeps the search linear in the assignments.
                 key = (id(self.local_values), n)
                 if key not in self.known and key not in self.in_progress:
-                    self.known[key] = self.guarded(key, lambda: self.join_all(self.local_values[n], depth))
+                    self.known[key] = self.guarded(
+                        key, lambda: self.join_all(self.local_values[n], depth)
+                    )
                 return self.known.get(key)
             case nodes.FieldRef(path=(), name=n, kind="STATE") if isinstance(op.type, Int):
                 return self.of_state(n, depth)
@@ -136,10 +151,15 @@ class IndexRanges:
         loop's start and stop as seen from outside it."""
         self.loop_vars = {}
         for f in fors:
-            self.loop_vars = {**self.loop_vars, f.var.name: self.of_loop_variable(f.start, f.stop, depth + 1)}
+            self.loop_vars = {
+                **self.loop_vars,
+                f.var.name: self.of_loop_variable(f.start, f.stop, depth + 1),
+            }
         return self.loop_vars
 
-    def of_loop_variable(self, start: nodes.Operand, stop: nodes.Operand, depth: int = 0) -> Interval | None:
+    def of_loop_variable(
+        self, start: nodes.Operand, stop: nodes.Operand, depth: int = 0
+    ) -> Interval | None:
         """A FOR variable's range, start .. stop - 1, when both bounds are known."""
         low, high = self.of(start, depth), self.of(stop, depth)
         return Interval(low.lo, high.hi - 1) if low is not None and high is not None else None
@@ -190,7 +210,9 @@ class IndexRanges:
                     return None
                 inner = self.of(x, depth)
                 if inner is not None:
-                    return Interval(max(low.lo, min(inner.lo, high.hi)), min(high.hi, max(inner.hi, low.lo)))
+                    return Interval(
+                        max(low.lo, min(inner.lo, high.hi)), min(high.hi, max(inner.hi, low.lo))
+                    )
                 return Interval(low.lo, high.hi)
             case nodes.Call(func="min" | "max" as f, args=(a, b)) if isinstance(a.type, Int):
                 x, y = self.of(a, depth), self.of(b, depth)
@@ -234,18 +256,31 @@ def _check_access(instr, ranges: IndexRanges, embedded: bool, diags: Diagnostics
     size = instr.pool.type.size
     name = instr.pool.name
     index = instr.index
-    if isinstance(index, nodes.Const) or isinstance(index, nodes.ConstRef):
+    if isinstance(index, (nodes.Const, nodes.ConstRef)):
         r = ranges.of(index)
         if r is not None and not 0 <= r.lo <= r.hi < size:
-            diags.error("E0304", f"index {r.lo} is out of bounds for '{name}' (POOL of {size}: 0..{size - 1})",
-                        instr.span)
+            diags.error(
+                "E0304",
+                f"index {r.lo} is out of bounds for '{name}' (POOL of {size}: 0..{size - 1})",
+                instr.span,
+            )
         return
     if not embedded:
         return
     r = ranges.of(index)
     if r is None:
-        diags.error("E0304", f"@EMBEDDED: cannot prove this index is within '{name}' (0..{size - 1})", instr.span,
-                    help_(f"index with a FOR variable whose range fits, `e % {size}`, or `clamp(e, 0, {size - 1})`"))
+        diags.error(
+            "E0304",
+            f"@EMBEDDED: cannot prove this index is within '{name}' (0..{size - 1})",
+            instr.span,
+            help_(
+                f"index with a FOR variable whose range fits, `e % {size}`, or `clamp(e, 0, {size - 1})`"
+            ),
+        )
     elif not (0 <= r.lo and r.hi < size):
-        diags.error("E0304", f"@EMBEDDED: this index ranges over {r.lo}..{r.hi}, outside '{name}' (0..{size - 1})",
-                    instr.span, note(f"'{name}' has {size} elements"))
+        diags.error(
+            "E0304",
+            f"@EMBEDDED: this index ranges over {r.lo}..{r.hi}, outside '{name}' (0..{size - 1})",
+            instr.span,
+            note(f"'{name}' has {size} elements"),
+        )

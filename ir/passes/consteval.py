@@ -17,7 +17,9 @@ class NotConstant(Exception):
     pass
 
 
-def evaluate_block(block: list[nodes.Instr], result: nodes.Operand, consts: dict[str, nodes.Const]) -> nodes.Const:
+def evaluate_block(
+    block: list[nodes.Instr], result: nodes.Operand, consts: dict[str, nodes.Const]
+) -> nodes.Const:
     values: dict[int, object] = {}
 
     def val(op: nodes.Operand):
@@ -36,15 +38,24 @@ def evaluate_block(block: list[nodes.Instr], result: nodes.Operand, consts: dict
                 values[d.id] = _binop(op, val(a), val(b), d.type, a.type)
             case nodes.UnOp(dest=d, op=op, operand=a):
                 x = val(a)
-                values[d.id] = (not x) if op == "not" else (wrap_i32(-x) if isinstance(d.type, Int) else -x)
+                values[d.id] = (
+                    (not x) if op == "not" else (wrap_i32(-x) if isinstance(d.type, Int) else -x)
+                )
             case nodes.Convert(dest=d, operand=a, factor=f):
                 x = val(a)
                 exact = f.rational
-                values[d.id] = x * exact if exact is not None and isinstance(x, Fraction) else float(x) * f.value()
+                values[d.id] = (
+                    x * exact
+                    if exact is not None and isinstance(x, Fraction)
+                    else float(x) * f.value()
+                )
             case nodes.Cast(dest=d, operand=a):
                 x = val(a)
-                values[d.id] = i32_from_float(float(x)) if isinstance(d.type, Int) else (
-                    Fraction(x) if isinstance(x, int) else x)
+                values[d.id] = (
+                    i32_from_float(float(x))
+                    if isinstance(d.type, Int)
+                    else (Fraction(x) if isinstance(x, int) else x)
+                )
             case nodes.Call(dest=d, func=func, args=args):
                 values[d.id] = _call(func, [val(a) for a in args])
             case _:

@@ -1,11 +1,12 @@
 """The checks that run on the typed IR after lowering, in order."""
 
-from aerolang.diagnostics import Diagnostics
 from aerolang.ir import nodes
+
+from aerolang.diagnostics import Diagnostics
 
 
 def run_checks(module: nodes.Module, diags: Diagnostics, target: str | None) -> None:
-    from aerolang.ir.passes import bounds, embedded, recursion, subloops, backend_support
+    from aerolang.ir.passes import backend_support, bounds, embedded, recursion, subloops
 
     subloops.check(module, diags)
     recursion.check(module, diags, target)

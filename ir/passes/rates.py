@@ -4,11 +4,12 @@ common divisor) and the schedule order (increasing period, ties in source order)
 from fractions import Fraction
 from math import gcd, lcm
 
-from aerolang.diagnostics import Diagnostics, help_
 from aerolang.ir import nodes
 from aerolang.ir.types import Float
 from aerolang.ir.unit_table import builtin_unit
 from aerolang.ir.units import format_unit
+
+from aerolang.diagnostics import Diagnostics, help_
 from aerolang.source import Span
 
 SECOND = builtin_unit("s")
@@ -21,18 +22,28 @@ def period_seconds(period: nodes.Const, span: Span, diags: Diagnostics) -> Fract
     t = period.type
     if not isinstance(t, Float) or not t.unit.same_dimension(SECOND):
         unit = format_unit(t.unit) if isinstance(t, Float) else str(t)
-        diags.error("E0302", f"a LOOP period must be a time, but this has unit {unit}", span,
-                    help_("give the period with a time unit, e.g. PERIOD 10[ms]"))
+        diags.error(
+            "E0302",
+            f"a LOOP period must be a time, but this has unit {unit}",
+            span,
+            help_("give the period with a time unit, e.g. PERIOD 10[ms]"),
+        )
         return None
     value = period.value
     scale = t.unit.scale.rational
     if not isinstance(value, Fraction | int) or scale is None:
-        diags.error("E0302", "a LOOP period must be an exact rational number of seconds", span,
-                    help_("periods must be rational multiples of each other; write e.g. 10[ms]"))
+        diags.error(
+            "E0302",
+            "a LOOP period must be an exact rational number of seconds",
+            span,
+            help_("periods must be rational multiples of each other; write e.g. 10[ms]"),
+        )
         return None
     seconds = Fraction(value) * scale
     if seconds <= 0:
-        diags.error("E0302", f"a LOOP period must be positive, but this is {float(seconds)} s", span)
+        diags.error(
+            "E0302", f"a LOOP period must be positive, but this is {float(seconds)} s", span
+        )
         return None
     return seconds
 
@@ -43,7 +54,11 @@ def _gcd(a: Fraction, b: Fraction) -> Fraction:
 
 def schedule(loops, diags: Diagnostics) -> tuple[tuple[nodes.Loop, ...], Fraction | None]:
     """`loops` are (ast, period Const, seconds, body) in source order."""
-    valid = [(decl, period, seconds, body) for decl, period, seconds, body in loops if seconds is not None]
+    valid = [
+        (decl, period, seconds, body)
+        for decl, period, seconds, body in loops
+        if seconds is not None
+    ]
     if not valid:
         return (), None
     base = valid[0][2]
@@ -52,9 +67,15 @@ def schedule(loops, diags: Diagnostics) -> tuple[tuple[nodes.Loop, ...], Fractio
     hyperperiod = lcm(*(int(seconds / base) for _, _, seconds, _ in valid))
     if hyperperiod > MAX_TICKS:
         slowest = max(valid, key=lambda v: v[2])
-        diags.error("E0302", f"the LOOP periods are too far apart: their schedule repeats only every "
-                    f"{hyperperiod} base ticks of {float(base):g} s (at most {MAX_TICKS})", slowest[0].period.span,
-                    help_("make the periods simple multiples of a common tick, e.g. 10 ms, 20 ms and 50 ms"))
+        diags.error(
+            "E0302",
+            f"the LOOP periods are too far apart: their schedule repeats only every "
+            f"{hyperperiod} base ticks of {float(base):g} s (at most {MAX_TICKS})",
+            slowest[0].period.span,
+            help_(
+                "make the periods simple multiples of a common tick, e.g. 10 ms, 20 ms and 50 ms"
+            ),
+        )
         return (), None
     ordered = sorted(enumerate(valid), key=lambda iv: (iv[1][2], iv[0]))
     return tuple(

@@ -1,9 +1,10 @@
 """Call-graph cycles: recursion is E0301 in @EMBEDDED code (the cycle is shown) and E0400 in C;
 a component that contains itself through its INSTANCEs is an error everywhere."""
 
-from aerolang.diagnostics import Diagnostics, help_, note
 from aerolang.ir import nodes
 from aerolang.ir.walk import instructions
+
+from aerolang.diagnostics import Diagnostics, help_, note
 from aerolang.source import Span
 
 Node = tuple[str, str]  # (component, proc)
@@ -16,20 +17,31 @@ def check(module: nodes.Module, diags: Diagnostics, target: str | None) -> None:
     for comp in module.components:
         for proc in comp.procs:
             edges[(comp.name, proc.name)] = [
-                ((i.component, i.proc), i.span) for i in instructions(proc.body) if isinstance(i, nodes.ProcCall)
+                ((i.component, i.proc), i.span)
+                for i in instructions(proc.body)
+                if isinstance(i, nodes.ProcCall)
             ]
     for cycle in _cycles(edges):
         members = [n for n, _ in cycle]
         shown = " -> ".join(f"{c}.{p}" for c, p in members + [members[0]])
         closing_span = cycle[-1][1]
         embedded = any(comps[c].embedded for c, _ in members if c in comps)
-        notes = [note(f"'{c}.{p}' calls '{cycle[(k + 1) % len(cycle)][0][1]}' here", span)
-                 for k, ((c, p), span) in enumerate(cycle)]
+        notes = [
+            note(f"'{c}.{p}' calls '{cycle[(k + 1) % len(cycle)][0][1]}' here", span)
+            for k, ((c, p), span) in enumerate(cycle)
+        ]
         if embedded:
-            diags.error("E0301", f"recursion in @EMBEDDED code: {shown}", closing_span, *notes,
-                        help_("rewrite the recursion as a FOR loop with constant bounds"))
+            diags.error(
+                "E0301",
+                f"recursion in @EMBEDDED code: {shown}",
+                closing_span,
+                *notes,
+                help_("rewrite the recursion as a FOR loop with constant bounds"),
+            )
         elif target == "c":
-            diags.error("E0400", f"the C backend does not support recursion: {shown}", closing_span, *notes)
+            diags.error(
+                "E0400", f"the C backend does not support recursion: {shown}", closing_span, *notes
+            )
 
 
 def _cycles(edges: dict[Node, list[tuple[Node, Span]]]) -> list[list[tuple[Node, Span]]]:

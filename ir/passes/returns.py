@@ -7,7 +7,11 @@ def always_returns(block: nodes.Block) -> bool:
     for instr in block.body:
         if isinstance(instr, nodes.Return):
             return True
-        if (isinstance(instr, nodes.If) and instr.orelse is not None
-                and all(always_returns(b.body) for b in instr.branches) and always_returns(instr.orelse)):
+        if (
+            isinstance(instr, nodes.If)
+            and instr.orelse is not None
+            and all(always_returns(b.body) for b in instr.branches)
+            and always_returns(instr.orelse)
+        ):
             return True
     return False

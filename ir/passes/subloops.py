@@ -1,7 +1,8 @@
 """A sub-instance's LOOPs are not scheduled by its parent (section 5): say so, as a warning."""
 
-from aerolang.diagnostics import Diagnostics, help_
 from aerolang.ir import nodes
+
+from aerolang.diagnostics import Diagnostics, help_
 
 
 def check(module: nodes.Module, diags: Diagnostics) -> None:
@@ -11,6 +12,10 @@ def check(module: nodes.Module, diags: Diagnostics) -> None:
             sub = by_name.get(inst.component)
             if sub is not None and sub.loops:
                 names = ", ".join(loop.name for loop in sub.loops)
-                diags.warning("W0001", f"the LOOPs of sub-instance '{inst.name}' ({names}) are not scheduled by "
-                              f"{comp.name}", inst.span,
-                              help_("call the sub-instance's PROCs from one of the parent's LOOPs"))
+                diags.warning(
+                    "W0001",
+                    f"the LOOPs of sub-instance '{inst.name}' ({names}) are not scheduled by "
+                    f"{comp.name}",
+                    inst.span,
+                    help_("call the sub-instance's PROCs from one of the parent's LOOPs"),
+                )

@@ -5,15 +5,19 @@ regulates CL after an airspeed step and handles a sensor failure as documented."
 import math
 
 import pytest
-
-from aerolang.case_study import c_controller, identical, python_controller
 from aerolang.sim.run import simulate
 from aerolang.sim.scenario import Scenario
 
+from aerolang.case_study import c_controller, identical, python_controller
+
 SHORT = {
     "simulation": {"duration": "6 s", "dt": "0.01 s", "controller_period": "0.01 s"},
-    "flight": {"mass": "1.25 kg", "airspeed": "12 m/s", "target_cl": 0.8,
-               "steps": [{"time": "2 s", "airspeed": "13 m/s"}]},
+    "flight": {
+        "mass": "1.25 kg",
+        "airspeed": "12 m/s",
+        "target_cl": 0.8,
+        "steps": [{"time": "2 s", "airspeed": "13 m/s"}],
+    },
 }
 
 
@@ -46,7 +50,12 @@ def test_span_moves_the_right_way_after_a_speed_increase(flights):
 
 def test_sensor_failure_holds_then_goes_safe():
     ctrl = python_controller(exact=True)
-    for name, value in (("cl_meas", 0.8), ("airspeed", 12.0), ("span_meas", 0.87), ("camber_meas", 0.19)):
+    for name, value in (
+        ("cl_meas", 0.8),
+        ("airspeed", 12.0),
+        ("span_meas", 0.87),
+        ("camber_meas", 0.19),
+    ):
         setattr(ctrl, name, value)
     for _ in range(100):
         ctrl.step()

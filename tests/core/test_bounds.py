@@ -18,31 +18,41 @@ COMPONENT C
 {body}  END
 END
 """
-    return [d.code for d in compile_source(src.encode(), "b.aero").diagnostics.items if d.severity == "error"]
+    return [
+        d.code
+        for d in compile_source(src.encode(), "b.aero").diagnostics.items
+        if d.severity == "error"
+    ]
 
 
-@pytest.mark.parametrize("body", [
-    "    y = buf[3]\n",
-    "    FOR i IN 0..N\n      y = buf[i]\n    END\n",
-    "    FOR i IN 1..N\n      y = buf[i - 1]\n    END\n",
-    "    y = buf[k % N]\n",
-    "    y = buf[clamp(k, 0, N - 1)]\n",
-    "    y = buf[min(max(k, 0), 7)]\n",
-    "    y = buf[next]\n    next = (next + 1) % N\n",
-    "    LET j = 2\n    y = buf[j * 3]\n",
-])
+@pytest.mark.parametrize(
+    "body",
+    [
+        "    y = buf[3]\n",
+        "    FOR i IN 0..N\n      y = buf[i]\n    END\n",
+        "    FOR i IN 1..N\n      y = buf[i - 1]\n    END\n",
+        "    y = buf[k % N]\n",
+        "    y = buf[clamp(k, 0, N - 1)]\n",
+        "    y = buf[min(max(k, 0), 7)]\n",
+        "    y = buf[next]\n    next = (next + 1) % N\n",
+        "    LET j = 2\n    y = buf[j * 3]\n",
+    ],
+)
 def test_provable_indices_are_accepted(body):
     assert codes(body) == []
 
 
-@pytest.mark.parametrize("body", [
-    "    y = buf[k]\n",
-    "    y = buf[8]\n",
-    "    FOR i IN 0..N + 1\n      y = buf[i]\n    END\n",
-    "    y = buf[k % 9]\n",
-    "    y = buf[next]\n    next = next + 1\n",
-    "    y = buf[clamp(k, 0, N)]\n",
-])
+@pytest.mark.parametrize(
+    "body",
+    [
+        "    y = buf[k]\n",
+        "    y = buf[8]\n",
+        "    FOR i IN 0..N + 1\n      y = buf[i]\n    END\n",
+        "    y = buf[k % 9]\n",
+        "    y = buf[next]\n    next = next + 1\n",
+        "    y = buf[clamp(k, 0, N)]\n",
+    ],
+)
 def test_unprovable_indices_are_E0304(body):
     assert codes(body) == ["E0304"]
 

@@ -10,7 +10,9 @@ DIAG = Path(__file__).parent / "diagnostics"
 
 
 def run(*args, input_file: Path | None = None):
-    return subprocess.run([sys.executable, "-m", "aerolang.cli", *args], capture_output=True, text=True, cwd=ROOT)
+    return subprocess.run(
+        [sys.executable, "-m", "aerolang.cli", *args], capture_output=True, text=True, cwd=ROOT
+    )
 
 
 def test_check_ok_exits_0():
@@ -22,8 +24,13 @@ def test_errors_exit_1_with_rustc_style_text():
     r = run("check", str(DIAG / "E0100.aero"))
     assert r.returncode == 1
     first = r.stderr.splitlines()[0]
-    assert first.endswith("E0100.aero:8:18: error[E0100]: unit mismatch: kg is not compatible with m/s^2")
-    assert " |     FORCE = MASS + ACCEL" in r.stderr and "= note: 'MASS' is declared F32@kg" in r.stderr
+    assert first.endswith(
+        "E0100.aero:8:18: error[E0100]: unit mismatch: kg is not compatible with m/s^2"
+    )
+    assert (
+        " |     FORCE = MASS + ACCEL" in r.stderr
+        and "= note: 'MASS' is declared F32@kg" in r.stderr
+    )
     assert "Traceback" not in r.stderr
 
 
@@ -40,11 +47,16 @@ def test_text_output_stops_after_the_first_hundred(tmp_path):
     from aerolang.cli import MAX_SHOWN
 
     src = tmp_path / "many.aero"
-    src.write_text("MODULE m\nCOMPONENT C\n INPUT x: F32@m\n OUTPUT y: F32@s = 0\n LOOP l PERIOD 1[s]\n"
-                   + "  y = x\n" * (MAX_SHOWN + 5) + " END\nEND\n")
+    src.write_text(
+        "MODULE m\nCOMPONENT C\n INPUT x: F32@m\n OUTPUT y: F32@s = 0\n LOOP l PERIOD 1[s]\n"
+        + "  y = x\n" * (MAX_SHOWN + 5)
+        + " END\nEND\n"
+    )
     r = run("check", str(src))
     assert r.returncode == 1 and r.stderr.count("error[E0101]") == MAX_SHOWN
-    assert "... 5 more not shown" in r.stderr and r.stderr.rstrip().endswith(f"{MAX_SHOWN + 5} errors in {src}")
+    assert "... 5 more not shown" in r.stderr and r.stderr.rstrip().endswith(
+        f"{MAX_SHOWN + 5} errors in {src}"
+    )
     assert len(json.loads(run("check", str(src), "--diagnostics", "json").stdout)) == MAX_SHOWN + 5
 
 
@@ -84,11 +96,18 @@ def test_internal_error_is_reported_at_the_statement_with_exit_3(tmp_path):
         "    raise KeyError('simulated bug')\n"
         "b.result_type = broken\n"
         "from aerolang.cli import main\n"
-        "sys.exit(main(sys.argv[1:]))\n")
-    r = subprocess.run([sys.executable, str(script), "check", str(ROOT / "examples" / "pitch.aero")],
-                       capture_output=True, text=True)
+        "sys.exit(main(sys.argv[1:]))\n"
+    )
+    r = subprocess.run(
+        [sys.executable, str(script), "check", str(ROOT / "examples" / "pitch.aero")],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 3
-    assert "pitch.aero:19:5: internal compiler error: KeyError" in r.stderr and "Traceback" not in r.stderr
+    assert (
+        "pitch.aero:19:5: internal compiler error: KeyError" in r.stderr
+        and "Traceback" not in r.stderr
+    )
 
 
 def test_unwritable_output_directory_is_bad_usage(tmp_path):

@@ -11,8 +11,17 @@ from aerolang.diagnostics import render_text
 ROOT = Path(__file__).resolve().parents[2]
 DOC = (ROOT / "docs" / "language.md").read_text(encoding="utf-8")
 SECTIONS = dict(re.findall(r"^### (E\d{4}):.*?\n(.*?)(?=^### |\Z)", DOC, flags=re.M | re.S))
-CODES = set(re.findall(r"^\| (E\d{4}) \|", (ROOT.parent / "shared" / "LANGUAGE.md").read_text(encoding="utf-8"), flags=re.M)) \
-    if (ROOT.parent / "shared" / "LANGUAGE.md").exists() else set()
+CODES = (
+    set(
+        re.findall(
+            r"^\| (E\d{4}) \|",
+            (ROOT.parent / "shared" / "LANGUAGE.md").read_text(encoding="utf-8"),
+            flags=re.M,
+        )
+    )
+    if (ROOT.parent / "shared" / "LANGUAGE.md").exists()
+    else set()
+)
 
 
 def test_every_code_is_documented():

@@ -4,12 +4,12 @@ from fractions import Fraction
 from pathlib import Path
 
 import pytest
+from aerolang.ir import nodes
+from aerolang.ir.printer import print_module
+from aerolang.ir.types import Float, Int
+from aerolang.ir.verify import verify_module
 
 from aerolang.compiler import compile_source
-from aerolang.ir import nodes
-from aerolang.ir.types import Float, Int
-from aerolang.ir.printer import print_module
-from aerolang.ir.verify import verify_module
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = sorted((ROOT / "examples").glob("*.aero"))
@@ -49,7 +49,9 @@ def loop_body(src: str) -> tuple:
 
 
 def test_literal_precision_follows_context():
-    body = loop_body("MODULE m\nCOMPONENT C\n OUTPUT y: F64@m = 0\n LOOP l PERIOD 1[s]\n  y = y * 2.0 + 0\n END\nEND\n")
+    body = loop_body(
+        "MODULE m\nCOMPONENT C\n OUTPUT y: F64@m = 0\n LOOP l PERIOD 1[s]\n  y = y * 2.0 + 0\n END\nEND\n"
+    )
     mul = body[0]
     assert mul.right == nodes.Const(2, Float(64))
     add = body[1]
@@ -57,12 +59,16 @@ def test_literal_precision_follows_context():
 
 
 def test_let_without_context_is_f32_or_i32():
-    body = loop_body("MODULE m\nCOMPONENT C\n LOOP l PERIOD 1[s]\n  LET k = 0.5\n  LET n = 3\n END\nEND\n")
+    body = loop_body(
+        "MODULE m\nCOMPONENT C\n LOOP l PERIOD 1[s]\n  LET k = 0.5\n  LET n = 3\n END\nEND\n"
+    )
     assert [d.local.type for d in body] == [Float(32), Int()]
 
 
 def test_period_inside_loop_is_in_the_written_unit():
-    body = loop_body("MODULE m\nCOMPONENT C\n OUTPUT t: F32@ms = 0\n LOOP l PERIOD 10[ms]\n  t = PERIOD\n END\nEND\n")
+    body = loop_body(
+        "MODULE m\nCOMPONENT C\n OUTPUT t: F32@ms = 0\n LOOP l PERIOD 10[ms]\n  t = PERIOD\n END\nEND\n"
+    )
     assert body[0].value.value == 10
 
 
@@ -88,8 +94,10 @@ END
 
 
 def test_rational_power_expands_to_sqrt():
-    body = loop_body("MODULE m\nCOMPONENT C\n INPUT a: F32@m^2\n OUTPUT r: F32@m^3 = 0\n LOOP l PERIOD 1[s]\n"
-                     "  r = a ^ (3/2)\n END\nEND\n")
+    body = loop_body(
+        "MODULE m\nCOMPONENT C\n INPUT a: F32@m^2\n OUTPUT r: F32@m^3 = 0\n LOOP l PERIOD 1[s]\n"
+        "  r = a ^ (3/2)\n END\nEND\n"
+    )
     assert [type(i).__name__ for i in body] == ["Call", "BinOp", "BinOp", "Copy"]
     assert body[0].func == "sqrt"
 
@@ -108,13 +116,20 @@ COMPONENT C
 END
 """
     comp = compile_ok(src).components[0]
-    assert [(l.name, l.every) for l in comp.loops] == [("fast", 1), ("fast2", 1), ("mid", 2), ("slow", 5)]
+    assert [(loop.name, loop.every) for loop in comp.loops] == [
+        ("fast", 1),
+        ("fast2", 1),
+        ("mid", 2),
+        ("slow", 5),
+    ]
     assert comp.base_tick_seconds == comp.loops[0].period_seconds
 
 
 def test_logical_operators_short_circuit():
-    body = loop_body("MODULE m\nCOMPONENT C\n INPUT i: I32\n STATE p: POOL<F32, 4>\n OUTPUT b: BOOL = FALSE\n"
-                     " LOOP l PERIOD 1[s]\n  b = i < 4 AND p[i] > 0.0\n END\nEND\n")
+    body = loop_body(
+        "MODULE m\nCOMPONENT C\n INPUT i: I32\n STATE p: POOL<F32, 4>\n OUTPUT b: BOOL = FALSE\n"
+        " LOOP l PERIOD 1[s]\n  b = i < 4 AND p[i] > 0.0\n END\nEND\n"
+    )
     logical = body[1]
     assert isinstance(logical, nodes.Logical)
     assert any(isinstance(i, nodes.Load) for i in logical.right_block.body)
@@ -129,7 +144,11 @@ def test_verifier_rejects_broken_ir():
     comp = module.components[0]
     loop = comp.loops[0]
     first, *rest = loop.body.body
-    broken_loop = dataclasses.replace(loop, body=nodes.Block(tuple(rest) + (first,)))  # a use before its definition
-    broken = dataclasses.replace(module, components=(dataclasses.replace(comp, loops=(broken_loop,)),))
+    broken_loop = dataclasses.replace(
+        loop, body=nodes.Block(tuple(rest) + (first,))
+    )  # a use before its definition
+    broken = dataclasses.replace(
+        module, components=(dataclasses.replace(comp, loops=(broken_loop,)),)
+    )
     with pytest.raises(VerifyError):
         verify_module(broken)

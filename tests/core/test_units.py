@@ -2,15 +2,15 @@
 
 from fractions import Fraction
 
-from hypothesis import given
-from hypothesis import strategies as st
-
-from aerolang.diagnostics import Diagnostics
 from aerolang.frontend.parse import decode, parse
 from aerolang.ir.magnitude import Magnitude
 from aerolang.ir.unit_resolve import UnitScope
 from aerolang.ir.unit_table import builtin_unit
 from aerolang.ir.units import BASE_SYMBOLS, ONE, Unit, format_unit
+from hypothesis import given
+from hypothesis import strategies as st
+
+from aerolang.diagnostics import Diagnostics
 
 exponents = st.fractions(min_value=-4, max_value=4, max_denominator=3)
 scales = st.fractions(min_value=Fraction(1, 10**4), max_value=10**6, max_denominator=10**4)
@@ -53,8 +53,46 @@ def test_printing_then_parsing_is_identity(u):
     assert resolve(format_unit(u)) == u
 
 
-@given(st.sampled_from(["ft", "in", "mi", "nmi", "kt", "lb", "lbf", "psi", "deg", "rev", "rpm", "km", "ms", "bar", "L"]),
-       st.sampled_from(["ft", "in", "mi", "nmi", "kt", "lb", "lbf", "psi", "deg", "rev", "rpm", "km", "ms", "bar", "L"]))
+@given(
+    st.sampled_from(
+        [
+            "ft",
+            "in",
+            "mi",
+            "nmi",
+            "kt",
+            "lb",
+            "lbf",
+            "psi",
+            "deg",
+            "rev",
+            "rpm",
+            "km",
+            "ms",
+            "bar",
+            "L",
+        ]
+    ),
+    st.sampled_from(
+        [
+            "ft",
+            "in",
+            "mi",
+            "nmi",
+            "kt",
+            "lb",
+            "lbf",
+            "psi",
+            "deg",
+            "rev",
+            "rpm",
+            "km",
+            "ms",
+            "bar",
+            "L",
+        ]
+    ),
+)
 def test_conversion_factors_multiply_along_chains(a, b):
     ua, ub = builtin_unit(a), builtin_unit(b)
     factor_ab = ua.scale / ub.scale
@@ -77,7 +115,9 @@ def test_exact_scales_of_section_3():
 
 def test_prefixes_and_exact_names():
     assert builtin_unit("km") == Unit.scaled(1000, Unit.base("m"))
-    assert builtin_unit("us") == builtin_unit("µs") == Unit.scaled(Fraction(1, 10**6), Unit.base("s"))
+    assert (
+        builtin_unit("us") == builtin_unit("µs") == Unit.scaled(Fraction(1, 10**6), Unit.base("s"))
+    )
     assert builtin_unit("mg") == Unit.scaled(Fraction(1, 10**6), Unit.base("kg"))
     assert builtin_unit("min") == Unit.scaled(60, Unit.base("s"))  # minute, not milli-inch
     assert builtin_unit("cd") == Unit.base("cd")  # candela
@@ -91,7 +131,9 @@ def test_canonical_printing():
     assert format_unit(N) == "kg*m/s^2"
     assert format_unit(Unit.base("m") ** Fraction(1, 2)) == "m^(1/2)"
     assert format_unit(ONE / Unit.base("s")) == "1/s"
-    assert format_unit(builtin_unit("Pa")) == "kg/m/s^2"  # left-associative, so it reads back the same
+    assert (
+        format_unit(builtin_unit("Pa")) == "kg/m/s^2"
+    )  # left-associative, so it reads back the same
     assert format_unit(builtin_unit("ft")) == "0.3048*m"
     assert format_unit(builtin_unit("deg")) == "pi/180"
 

@@ -19,8 +19,16 @@ from aerolang.backends.python import portable_math as pm
 HERE = Path(__file__).resolve().parent
 RUNTIME = HERE.parents[1] / "runtime_c"
 FUNCTIONS = ("expf", "logf", "sinf", "cosf", "atanf", "asinf", "acosf", "tanf")
-MP = {"sinf": mpmath.sin, "cosf": mpmath.cos, "tanf": mpmath.tan, "asinf": mpmath.asin, "acosf": mpmath.acos,
-      "atanf": mpmath.atan, "expf": mpmath.exp, "logf": mpmath.log}
+MP = {
+    "sinf": mpmath.sin,
+    "cosf": mpmath.cos,
+    "tanf": mpmath.tan,
+    "asinf": mpmath.asin,
+    "acosf": mpmath.acos,
+    "atanf": mpmath.atan,
+    "expf": mpmath.exp,
+    "logf": mpmath.log,
+}
 
 
 def _f32(bits: int) -> float:
@@ -32,8 +40,11 @@ def _correctly_rounded(name: str, x: float) -> float:
     with mpmath.workprec(160):
         exact = MP[name](mpmath.mpf(x))
         lo = float(np.float32(float(exact)))  # within one binary32 step of the answer
-        candidates = [float(np.nextafter(np.float32(lo), np.float32(-np.inf))), lo,
-                      float(np.nextafter(np.float32(lo), np.float32(np.inf)))]
+        candidates = [
+            float(np.nextafter(np.float32(lo), np.float32(-np.inf))),
+            lo,
+            float(np.nextafter(np.float32(lo), np.float32(np.inf))),
+        ]
         return min(candidates, key=lambda c: abs(mpmath.mpf(c) - exact))
 
 
@@ -42,10 +53,25 @@ def main(argv: list[str]) -> int:
     names = argv[1:] or list(FUNCTIONS)
     with tempfile.TemporaryDirectory() as tmp:
         exe = Path(tmp) / "exhaustive_f32"
-        subprocess.run(["gcc", "-std=c99", "-O2", "-ffp-contract=off", f"-I{RUNTIME}", str(HERE / "exhaustive_f32.c"),
-                        str(RUNTIME / "aero_math.c"), "-lm", "-o", str(exe)], check=True)
+        subprocess.run(
+            [
+                "gcc",
+                "-std=c99",
+                "-O2",
+                "-ffp-contract=off",
+                f"-I{RUNTIME}",
+                str(HERE / "exhaustive_f32.c"),
+                str(RUNTIME / "aero_math.c"),
+                "-lm",
+                "-o",
+                str(exe),
+            ],
+            check=True,
+        )
         for name in names:
-            out = subprocess.run([str(exe), name, str(stride)], capture_output=True, text=True, check=True).stdout
+            out = subprocess.run(
+                [str(exe), name, str(stride)], capture_output=True, text=True, check=True
+            ).stdout
             lines = out.splitlines()
             summary = lines[-1]
             misrounded = []
@@ -54,7 +80,10 @@ def main(argv: list[str]) -> int:
                 got = getattr(pm, name)(x)
                 if got != _correctly_rounded(name, x):
                     misrounded.append(x)
-            print(f"{summary} misrounded={len(misrounded)} {[x.hex() for x in misrounded[:5]]}", flush=True)
+            print(
+                f"{summary} misrounded={len(misrounded)} {[x.hex() for x in misrounded[:5]]}",
+                flush=True,
+            )
     return 0
 
 

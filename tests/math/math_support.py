@@ -19,12 +19,24 @@ ALL64 = UNARY + BINARY
 ALL32 = tuple(name + "f" for name in ALL64)
 
 STRICT_CFLAGS = (
-    "-std=c99", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Wconversion", "-Wdouble-promotion",
-    "-Wshadow", "-Wcast-qual", "-Wmissing-prototypes", "-Wstrict-prototypes", "-Wundef", "-Werror",
+    "-std=c99",
+    "-O2",
+    "-Wall",
+    "-Wextra",
+    "-Wpedantic",
+    "-Wconversion",
+    "-Wdouble-promotion",
+    "-Wshadow",
+    "-Wcast-qual",
+    "-Wmissing-prototypes",
+    "-Wstrict-prototypes",
+    "-Wundef",
+    "-Werror",
     "-ffp-contract=off",
 )
 
 # ---- host build ---------------------------------------------------------------------------
+
 
 def _wrappers() -> tuple[str, str]:
     """cdef and C source of array loops around every function (one C call per array)."""
@@ -32,17 +44,23 @@ def _wrappers() -> tuple[str, str]:
     for name in UNARY:
         for t, fn in (("double", f"aero_{name}"), ("float", f"aero_{name}f")):
             cdef.append(f"void vec_{fn}(const {t} *x, {t} *out, size_t n);")
-            src.append(f"void vec_{fn}(const {t} *x, {t} *out, size_t n)"
-                       f"{{ size_t i; for (i = 0; i < n; i++) {{ out[i] = {fn}(x[i]); }} }}")
+            src.append(
+                f"void vec_{fn}(const {t} *x, {t} *out, size_t n)"
+                f"{{ size_t i; for (i = 0; i < n; i++) {{ out[i] = {fn}(x[i]); }} }}"
+            )
     for name in BINARY:
         for t, fn in (("double", f"aero_{name}"), ("float", f"aero_{name}f")):
             cdef.append(f"void vec_{fn}(const {t} *a, const {t} *b, {t} *out, size_t n);")
-            src.append(f"void vec_{fn}(const {t} *a, const {t} *b, {t} *out, size_t n)"
-                       f"{{ size_t i; for (i = 0; i < n; i++) {{ out[i] = {fn}(a[i], b[i]); }} }}")
+            src.append(
+                f"void vec_{fn}(const {t} *a, const {t} *b, {t} *out, size_t n)"
+                f"{{ size_t i; for (i = 0; i < n; i++) {{ out[i] = {fn}(a[i], b[i]); }} }}"
+            )
     for name in UNARY:
         cdef.append(f"double aero_{name}(double x); float aero_{name}f(float x);")
     for name in BINARY:
-        cdef.append(f"double aero_{name}(double a, double b); float aero_{name}f(float a, float b);")
+        cdef.append(
+            f"double aero_{name}(double a, double b); float aero_{name}f(float a, float b);"
+        )
     return "\n".join(cdef), '#include "aero_math.h"\n' + "\n".join(src)
 
 
@@ -53,8 +71,13 @@ def build_host_math(build_dir: Path):
     cdef, source = _wrappers()
     ffi = cffi.FFI()
     ffi.cdef(cdef)
-    ffi.set_source("_aero_math_host", source, sources=[str(AERO_MATH_C)], include_dirs=[str(RUNTIME_DIR)],
-                   extra_compile_args=["-std=c99", "-O2", "-ffp-contract=off"])
+    ffi.set_source(
+        "_aero_math_host",
+        source,
+        sources=[str(AERO_MATH_C)],
+        include_dirs=[str(RUNTIME_DIR)],
+        extra_compile_args=["-std=c99", "-O2", "-ffp-contract=off"],
+    )
     so_path = ffi.compile(tmpdir=str(build_dir))
     spec = importlib.util.spec_from_file_location("_aero_math_host", so_path)
     module = importlib.util.module_from_spec(spec)
@@ -72,22 +95,32 @@ class HostMath:
     def unary(self, fn: str, x: np.ndarray) -> np.ndarray:
         out = np.empty_like(x)
         ctype = "double[]" if x.dtype == np.float64 else "float[]"
-        getattr(self.lib, f"vec_aero_{fn}")(self.ffi.from_buffer(ctype, x), self.ffi.from_buffer(ctype, out), len(x))
+        getattr(self.lib, f"vec_aero_{fn}")(
+            self.ffi.from_buffer(ctype, x), self.ffi.from_buffer(ctype, out), len(x)
+        )
         return out
 
     def binary(self, fn: str, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         out = np.empty_like(a)
         ctype = "double[]" if a.dtype == np.float64 else "float[]"
-        getattr(self.lib, f"vec_aero_{fn}")(self.ffi.from_buffer(ctype, a), self.ffi.from_buffer(ctype, b),
-                                            self.ffi.from_buffer(ctype, out), len(a))
+        getattr(self.lib, f"vec_aero_{fn}")(
+            self.ffi.from_buffer(ctype, a),
+            self.ffi.from_buffer(ctype, b),
+            self.ffi.from_buffer(ctype, out),
+            len(a),
+        )
         return out
 
 
 # ---- argument sets ------------------------------------------------------------------------
 
+
 def _from_fields(sign: np.ndarray, exponent: np.ndarray, mantissa: np.ndarray) -> np.ndarray:
-    bits = (sign.astype(np.uint64) << np.uint64(63)) | (exponent.astype(np.uint64) << np.uint64(52)) \
+    bits = (
+        (sign.astype(np.uint64) << np.uint64(63))
+        | (exponent.astype(np.uint64) << np.uint64(52))
         | (mantissa.astype(np.uint64) & np.uint64((1 << 52) - 1))
+    )
     return bits.view(np.float64)
 
 
@@ -96,7 +129,9 @@ def raw_bits(rng: np.random.Generator, n: int) -> np.ndarray:
     return rng.integers(0, 2**64, n, dtype=np.uint64).view(np.float64)
 
 
-def log_uniform(rng: np.random.Generator, n: int, emin: int, emax: int, signed: bool = True) -> np.ndarray:
+def log_uniform(
+    rng: np.random.Generator, n: int, emin: int, emax: int, signed: bool = True
+) -> np.ndarray:
     """Values with a uniformly drawn binary exponent in [emin, emax] and random mantissa."""
     sign = rng.integers(0, 2, n) if signed else np.zeros(n, dtype=np.int64)
     exponent = rng.integers(emin + 1023, emax + 1024, n)
@@ -104,8 +139,11 @@ def log_uniform(rng: np.random.Generator, n: int, emin: int, emax: int, signed: 
 
 
 def subnormal(rng: np.random.Generator, n: int) -> np.ndarray:
-    return _from_fields(rng.integers(0, 2, n), np.zeros(n, dtype=np.int64),
-                        rng.integers(1, 2**52, n, dtype=np.uint64))
+    return _from_fields(
+        rng.integers(0, 2, n),
+        np.zeros(n, dtype=np.int64),
+        rng.integers(1, 2**52, n, dtype=np.uint64),
+    )
 
 
 def nudge(values: np.ndarray, rng: np.random.Generator, max_ulps: int) -> np.ndarray:
@@ -116,20 +154,64 @@ def nudge(values: np.ndarray, rng: np.random.Generator, max_ulps: int) -> np.nda
     return np.copysign(moved.view(np.float64), values)
 
 
-SPECIALS = np.array([
-    0.0, -0.0, math.inf, -math.inf, math.nan, -math.nan, 5e-324, -5e-324, 2.2250738585072009e-308,
-    2.2250738585072014e-308, -2.2250738585072014e-308, 1.7976931348623157e308, -1.7976931348623157e308,
-    1.0, -1.0, 0.5, -0.5, 2.0, math.pi, -math.pi, math.pi / 2, -math.pi / 2, math.pi / 4, math.e,
-    2.0**-26, 2.0**-27, 2.0**-28, 2.0**-57, 2.0**20 * math.pi / 2, 2.0**66, 2.0**1023, 709.782712893384,
-    -745.1332191019411, -708.3964185322641, 1e-300, 1e300, 0.975, 0.4375, 0.6875, 1.1875, 2.4375,
-])
+SPECIALS = np.array(
+    [
+        0.0,
+        -0.0,
+        math.inf,
+        -math.inf,
+        math.nan,
+        -math.nan,
+        5e-324,
+        -5e-324,
+        2.2250738585072009e-308,
+        2.2250738585072014e-308,
+        -2.2250738585072014e-308,
+        1.7976931348623157e308,
+        -1.7976931348623157e308,
+        1.0,
+        -1.0,
+        0.5,
+        -0.5,
+        2.0,
+        math.pi,
+        -math.pi,
+        math.pi / 2,
+        -math.pi / 2,
+        math.pi / 4,
+        math.e,
+        2.0**-26,
+        2.0**-27,
+        2.0**-28,
+        2.0**-57,
+        2.0**20 * math.pi / 2,
+        2.0**66,
+        2.0**1023,
+        709.782712893384,
+        -745.1332191019411,
+        -708.3964185322641,
+        1e-300,
+        1e300,
+        0.975,
+        0.4375,
+        0.6875,
+        1.1875,
+        2.4375,
+    ]
+)
 
 # The double closest to a multiple of pi/2 (Muller, Elementary Functions, table 11.1) and others
 # of that list: the reduced argument is ~2^-61 of x's size, the hardest case for any reduction.
-REDUCTION_WORST = np.array([
-    6381956970095103.0 * 2.0**797, 5261692873635770.0 * 2.0**499, 8566157654885072.0 * 2.0**-51,
-    6411027962775774.0 * 2.0**-48, 5431702499887471.0 * 2.0**-50, 6980934213373062.0 * 2.0**-48,
-])
+REDUCTION_WORST = np.array(
+    [
+        6381956970095103.0 * 2.0**797,
+        5261692873635770.0 * 2.0**499,
+        8566157654885072.0 * 2.0**-51,
+        6411027962775774.0 * 2.0**-48,
+        5431702499887471.0 * 2.0**-50,
+        6980934213373062.0 * 2.0**-48,
+    ]
+)
 
 
 def _trig_domain(rng: np.random.Generator, n: int) -> np.ndarray:
@@ -137,58 +219,99 @@ def _trig_domain(rng: np.random.Generator, n: int) -> np.ndarray:
     k = rng.integers(-(2**22), 2**22, q).astype(np.float64)
     near_multiples = nudge(k * (math.pi / 2), rng, 4)
     big_k = rng.integers(1, 2**53, q).astype(np.float64) * np.ldexp(1.0, rng.integers(0, 900, q))
-    return np.concatenate([
-        rng.uniform(-8.0, 8.0, q),
-        near_multiples,
-        np.where(rng.integers(0, 2, q) == 0, nudge(big_k * (math.pi / 2), rng, 2), log_uniform(rng, q, 0, 1023)),
-        nudge(np.resize(REDUCTION_WORST, n - 3 * q) * rng.choice([-1.0, 1.0], n - 3 * q), rng, 1000),
-    ])
+    return np.concatenate(
+        [
+            rng.uniform(-8.0, 8.0, q),
+            near_multiples,
+            np.where(
+                rng.integers(0, 2, q) == 0,
+                nudge(big_k * (math.pi / 2), rng, 2),
+                log_uniform(rng, q, 0, 1023),
+            ),
+            nudge(
+                np.resize(REDUCTION_WORST, n - 3 * q) * rng.choice([-1.0, 1.0], n - 3 * q),
+                rng,
+                1000,
+            ),
+        ]
+    )
 
 
 def _asin_domain(rng: np.random.Generator, n: int) -> np.ndarray:
     q = n // 4
     sign = rng.choice([-1.0, 1.0], q)
-    return np.concatenate([
-        rng.uniform(-1.0, 1.0, q),
-        sign * (1.0 - log_uniform(rng, q, -54, -1, signed=False)),
-        nudge(rng.choice([0.5, -0.5, 0.975, -0.975, 1.0, -1.0], q), rng, 2**20),
-        rng.uniform(-1.1, 1.1, n - 3 * q),
-    ])
+    return np.concatenate(
+        [
+            rng.uniform(-1.0, 1.0, q),
+            sign * (1.0 - log_uniform(rng, q, -54, -1, signed=False)),
+            nudge(rng.choice([0.5, -0.5, 0.975, -0.975, 1.0, -1.0], q), rng, 2**20),
+            rng.uniform(-1.1, 1.1, n - 3 * q),
+        ]
+    )
 
 
 def _atan_domain(rng: np.random.Generator, n: int) -> np.ndarray:
     q = n // 2
     bounds = np.array([7 / 16, 11 / 16, 19 / 16, 39 / 16, 2.0**66, 1.0, 0.5, 1.5])
-    return np.concatenate([
-        log_uniform(rng, q, -30, 70),
-        nudge(rng.choice(bounds, n - q) * rng.choice([-1.0, 1.0], n - q), rng, 2**22),
-    ])
+    return np.concatenate(
+        [
+            log_uniform(rng, q, -30, 70),
+            nudge(rng.choice(bounds, n - q) * rng.choice([-1.0, 1.0], n - q), rng, 2**22),
+        ]
+    )
 
 
 def _exp_domain(rng: np.random.Generator, n: int) -> np.ndarray:
     q = n // 4
-    edges = np.array([709.782712893384, -745.1332191019411, -708.3964185322641, 0.5 * math.log(2),
-                      -0.5 * math.log(2), 1.5 * math.log(2), -1.5 * math.log(2), 2.0**-28])
-    return np.concatenate([
-        rng.uniform(-746.0, 710.0, q),
-        rng.uniform(-2.0, 2.0, q),
-        log_uniform(rng, q, -60, 0),
-        nudge(rng.choice(edges, n - 3 * q), rng, 2**16),
-    ])
+    edges = np.array(
+        [
+            709.782712893384,
+            -745.1332191019411,
+            -708.3964185322641,
+            0.5 * math.log(2),
+            -0.5 * math.log(2),
+            1.5 * math.log(2),
+            -1.5 * math.log(2),
+            2.0**-28,
+        ]
+    )
+    return np.concatenate(
+        [
+            rng.uniform(-746.0, 710.0, q),
+            rng.uniform(-2.0, 2.0, q),
+            log_uniform(rng, q, -60, 0),
+            nudge(rng.choice(edges, n - 3 * q), rng, 2**16),
+        ]
+    )
 
 
 def _log_domain(rng: np.random.Generator, n: int) -> np.ndarray:
     q = n // 4
-    return np.concatenate([
-        log_uniform(rng, q, -1022, 1023, signed=False),
-        1.0 + log_uniform(rng, q, -60, -2),
-        rng.uniform(0.5, 2.0, q),
-        np.concatenate([subnormal(rng, (n - 3 * q) // 2) * 1.0, -log_uniform(rng, n - 3 * q - (n - 3 * q) // 2, -5, 5)]),
-    ])
+    return np.concatenate(
+        [
+            log_uniform(rng, q, -1022, 1023, signed=False),
+            1.0 + log_uniform(rng, q, -60, -2),
+            rng.uniform(0.5, 2.0, q),
+            np.concatenate(
+                [
+                    subnormal(rng, (n - 3 * q) // 2) * 1.0,
+                    -log_uniform(rng, n - 3 * q - (n - 3 * q) // 2, -5, 5),
+                ]
+            ),
+        ]
+    )
 
 
-_DOMAINS = {"sin": _trig_domain, "cos": _trig_domain, "tan": _trig_domain, "asin": _asin_domain,
-            "acos": _asin_domain, "atan": _atan_domain, "exp": _exp_domain, "log": _log_domain}
+_DOMAINS = {
+    "sin": _trig_domain,
+    "cos": _trig_domain,
+    "tan": _trig_domain,
+    "asin": _asin_domain,
+    "acos": _asin_domain,
+    "atan": _atan_domain,
+    "exp": _exp_domain,
+    "log": _log_domain,
+}
 
 
 def unary_args(name: str, n: int, seed: int) -> np.ndarray:
@@ -206,7 +329,9 @@ def unary_args(name: str, n: int, seed: int) -> np.ndarray:
             _DOMAINS[name](rng, n_domain),
             raw_bits(rng, n_raw),
             log_uniform(rng, n_log, -1022, 1023),
-            np.concatenate([log_uniform(rng, n_tiny - n_tiny // 2, -1022, -20), subnormal(rng, n_tiny // 2)]),
+            np.concatenate(
+                [log_uniform(rng, n_tiny - n_tiny // 2, -1022, -20), subnormal(rng, n_tiny // 2)]
+            ),
         ]
     return np.ascontiguousarray(np.concatenate(parts), dtype=np.float64)
 
@@ -223,11 +348,19 @@ def binary_args(name: str, n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
     rest = n - len(spec_a) - 3 * q
     with np.errstate(all="ignore"):
         x_ratio = log_uniform(rng, q, -1000, 1000)
-        y_ratio = x_ratio * np.ldexp(rng.uniform(1.0, 2.0, q), rng.integers(-70, 71, q)) * rng.choice([-1.0, 1.0], q)
+        y_ratio = (
+            x_ratio
+            * np.ldexp(rng.uniform(1.0, 2.0, q), rng.integers(-70, 71, q))
+            * rng.choice([-1.0, 1.0], q)
+        )
         x_near = log_uniform(rng, q, -1022, 1023)
         y_near = nudge(x_near, rng, 2**30) * rng.choice([-1.0, 1.0], q)
-        a = np.concatenate([spec_a, log_uniform(rng, q, -1022, 1023), y_ratio, y_near, raw_bits(rng, rest)])
-        b = np.concatenate([spec_b, log_uniform(rng, q, -1022, 1023), x_ratio, x_near, raw_bits(rng, rest)])
+        a = np.concatenate(
+            [spec_a, log_uniform(rng, q, -1022, 1023), y_ratio, y_near, raw_bits(rng, rest)]
+        )
+        b = np.concatenate(
+            [spec_b, log_uniform(rng, q, -1022, 1023), x_ratio, x_near, raw_bits(rng, rest)]
+        )
     return np.ascontiguousarray(a), np.ascontiguousarray(b)
 
 
@@ -250,11 +383,14 @@ def binary_args_f32(name: str, n: int, seed: int) -> tuple[np.ndarray, np.ndarra
     a64, b64 = binary_args(name, half, seed + 1)
     raw_a = rng.integers(0, 2**32, n - half, dtype=np.uint64).astype(np.uint32).view(np.float32)
     raw_b = rng.integers(0, 2**32, n - half, dtype=np.uint64).astype(np.uint32).view(np.float32)
-    return (np.ascontiguousarray(np.concatenate([to_f32(a64), raw_a])),
-            np.ascontiguousarray(np.concatenate([to_f32(b64), raw_b])))
+    return (
+        np.ascontiguousarray(np.concatenate([to_f32(a64), raw_a])),
+        np.ascontiguousarray(np.concatenate([to_f32(b64), raw_b])),
+    )
 
 
 # ---- comparison ---------------------------------------------------------------------------
+
 
 def mismatches(expected: np.ndarray, got: np.ndarray) -> np.ndarray:
     """Indices where the bits differ; two NaNs count as equal (LANGUAGE.md section 8)."""
@@ -263,7 +399,9 @@ def mismatches(expected: np.ndarray, got: np.ndarray) -> np.ndarray:
     return np.flatnonzero(~same)
 
 
-def describe(index: np.ndarray, args: tuple[np.ndarray, ...], expected: np.ndarray, got: np.ndarray) -> str:
+def describe(
+    index: np.ndarray, args: tuple[np.ndarray, ...], expected: np.ndarray, got: np.ndarray
+) -> str:
     lines = []
     for i in index[:5]:
         shown = ", ".join(float(a[i]).hex() for a in args)
@@ -302,12 +440,22 @@ def fnv1a64_of_bits(values: np.ndarray) -> int:
 
 # ---- accuracy against mpmath --------------------------------------------------------------
 
+
 def _mp_function(name: str):
     import mpmath
 
-    return {"sin": mpmath.sin, "cos": mpmath.cos, "tan": mpmath.tan, "asin": mpmath.asin,
-            "acos": mpmath.acos, "atan": mpmath.atan, "exp": mpmath.exp, "log": mpmath.log,
-            "atan2": mpmath.atan2, "hypot": mpmath.hypot}[name]
+    return {
+        "sin": mpmath.sin,
+        "cos": mpmath.cos,
+        "tan": mpmath.tan,
+        "asin": mpmath.asin,
+        "acos": mpmath.acos,
+        "atan": mpmath.atan,
+        "exp": mpmath.exp,
+        "log": mpmath.log,
+        "atan2": mpmath.atan2,
+        "hypot": mpmath.hypot,
+    }[name]
 
 
 def ulp_error(got: float, args: tuple[float, ...], name: str, precision: int = 53) -> float:
@@ -325,7 +473,9 @@ def ulp_error(got: float, args: tuple[float, ...], name: str, precision: int = 5
         return float(abs(mpmath.mpf(got) - exact) / ulp)
 
 
-def finite_sample(name: str, args: tuple[np.ndarray, ...], results: np.ndarray, limit: int) -> list[int]:
+def finite_sample(
+    name: str, args: tuple[np.ndarray, ...], results: np.ndarray, limit: int
+) -> list[int]:
     """Indices (up to `limit`) where the arguments and the result are finite and the exact
     value is defined. Zero arguments are left out: mpmath has no signed zero, so it cannot
     rate atan2(+-0, x); the exact special values are checked in test_math_special.py."""
@@ -341,13 +491,23 @@ def measure_accuracy(name: str, host_math: HostMath, count: int, seed: int) -> d
     figures = {}
     for variant, precision in ((name, 53), (name + "f", 24)):
         if name in BINARY:
-            args = binary_args(name, 4 * count, seed) if precision == 53 else binary_args_f32(name, 4 * count, seed)
+            args = (
+                binary_args(name, 4 * count, seed)
+                if precision == 53
+                else binary_args_f32(name, 4 * count, seed)
+            )
             res = host_math.binary(variant, *args)
         else:
-            args = (unary_args(name, 4 * count, seed) if precision == 53 else unary_args_f32(name, 4 * count, seed),)
+            args = (
+                unary_args(name, 4 * count, seed)
+                if precision == 53
+                else unary_args_f32(name, 4 * count, seed),
+            )
             res = host_math.unary(variant, *args)
         idx = finite_sample(name, args, res, count)
-        errors = [ulp_error(float(res[i]), tuple(float(a[i]) for a in args), name, precision) for i in idx]
+        errors = [
+            ulp_error(float(res[i]), tuple(float(a[i]) for a in args), name, precision) for i in idx
+        ]
         figures[f"{variant}_max_ulp"] = max(errors)
         figures[f"{variant}_samples"] = len(errors)
         if precision == 24:

@@ -25,10 +25,12 @@ def main(argv: list[str]) -> int:
         for name in ALL64:
             start = time.perf_counter()
             fig = measure_accuracy(name, host, samples, seed)
-            print(f"| {name} | {fig[name + '_max_ulp']:.3f} | {fig[name + 'f_max_ulp']:.6f} | "
-                  f"{fig[name + 'f_misrounded']} of {fig[name + 'f_samples']} |"
-                  f"  <!-- {fig[name + '_samples']} binary64 samples, {time.perf_counter() - start:.0f} s -->",
-                  flush=True)
+            print(
+                f"| {name} | {fig[name + '_max_ulp']:.3f} | {fig[name + 'f_max_ulp']:.6f} | "
+                f"{fig[name + 'f_misrounded']} of {fig[name + 'f_samples']} |"
+                f"  <!-- {fig[name + '_samples']} binary64 samples, {time.perf_counter() - start:.0f} s -->",
+                flush=True,
+            )
     return 0
 
 

@@ -18,7 +18,9 @@ def _build(tmp_path: Path, body: str, cpu: str) -> Path:
 
 @pytest.mark.parametrize("cpu", CPUS)
 def test_exit_code_and_output(tmp_path, cpu):
-    elf = _build(tmp_path, """
+    elf = _build(
+        tmp_path,
+        """
 int main(void)
 {
     semihost_write("x=");
@@ -32,14 +34,21 @@ int main(void)
     semihost_write("\\n");
     return 7;
 }
-""", cpu)
-    assert cortexm.run_qemu(elf, timeout_s=20) == (7, "x=cafef00d 0123456789abcdef -2147483648 42\n")
+""",
+        cpu,
+    )
+    assert cortexm.run_qemu(elf, timeout_s=20) == (
+        7,
+        "x=cafef00d 0123456789abcdef -2147483648 42\n",
+    )
     assert cortexm.machine_for(elf) == cortexm.TARGETS[cpu].machine
 
 
 @pytest.mark.parametrize("cpu", CPUS)
 def test_data_and_bss_are_initialised(tmp_path, cpu):
-    elf = _build(tmp_path, """
+    elf = _build(
+        tmp_path,
+        """
 static uint32_t counter = 41U;
 static uint32_t zeroed[64];
 static volatile double scale = 1.5;
@@ -53,31 +62,41 @@ int main(void)
     counter++;
     return (int)(counter + sum) + (int)(scale * 2.0);
 }
-""", cpu)
+""",
+        cpu,
+    )
     assert cortexm.run_qemu(elf, timeout_s=20)[0] == 45
 
 
 @pytest.mark.parametrize("cpu", CPUS)
 def test_fault_exits_with_code_250(tmp_path, cpu):
-    elf = _build(tmp_path, """
+    elf = _build(
+        tmp_path,
+        """
 int main(void)
 {
     __asm__ volatile("udf #0");
     return 0;
 }
-""", cpu)
+""",
+        cpu,
+    )
     assert cortexm.run_qemu(elf, timeout_s=20) == (250, "FAULT\n")
 
 
 def test_spinning_guest_times_out(tmp_path):
-    elf = _build(tmp_path, """
+    elf = _build(
+        tmp_path,
+        """
 int main(void)
 {
     semihost_write("spinning\\n");
     for (;;) {
     }
 }
-""", "cortex-m4")
+""",
+        "cortex-m4",
+    )
     with pytest.raises(cortexm.QemuTimeout) as err:
         cortexm.run_qemu(elf, timeout_s=1.5)
     assert err.value.output == "spinning\n"
@@ -110,7 +129,9 @@ def test_instruction_counts_are_deterministic_and_scale(tmp_path):
     plugin = cortexm.build_insn_plugin(tmp_path / "plugin")
     counts = []
     for n in (100, 200):
-        elf = _build(tmp_path / str(n), f"""
+        elf = _build(
+            tmp_path / str(n),
+            f"""
 static volatile uint32_t sink;
 int main(void)
 {{
@@ -120,7 +141,9 @@ int main(void)
     }}
     return 0;
 }}
-""", "cortex-m3")
+""",
+            "cortex-m3",
+        )
         first = cortexm.count_instructions(elf, plugin, timeout_s=20)
         assert first == cortexm.count_instructions(elf, plugin, timeout_s=20)
         assert first.returncode == 0 and first.in_range == first.total

@@ -30,7 +30,11 @@ SEEDS = (101, 202) if FUZZ else (2026,)
 def _args(name: str, seed: int):
     base = name[:-1] if name in ALL32 else name
     if name in ALL32:
-        return binary_args_f32(base, COUNT, seed) if base in BINARY else (unary_args_f32(base, COUNT, seed),)
+        return (
+            binary_args_f32(base, COUNT, seed)
+            if base in BINARY
+            else (unary_args_f32(base, COUNT, seed),)
+        )
     return binary_args(base, COUNT, seed) if base in BINARY else (unary_args(base, COUNT, seed),)
 
 

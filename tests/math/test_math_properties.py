@@ -79,6 +79,7 @@ def test_exp_log_round_trip(x):
 
 # ---- dense sweeps on the C build ------------------------------------------------------------
 
+
 def _consecutive(center: float, count: int) -> np.ndarray:
     """count consecutive doubles around center (center > 0)."""
     start = np.float64(center).view(np.int64) - count // 2
@@ -87,7 +88,12 @@ def _consecutive(center: float, count: int) -> np.ndarray:
 
 MONOTONE = [
     # (function, increasing?, interval, switch-over points of the implementation inside it)
-    ("exp", True, (-745.5, 709.782712893384), [0.5 * math.log(2), 1.5 * math.log(2), 2.0**-28, -708.3964185322641]),
+    (
+        "exp",
+        True,
+        (-745.5, 709.782712893384),
+        [0.5 * math.log(2), 1.5 * math.log(2), 2.0**-28, -708.3964185322641],
+    ),
     ("log", True, (1e-300, 1e300), [1.0, math.sqrt(0.5), math.sqrt(2.0), 1.0 + 2.0**-20]),
     ("atan", True, (-1e20, 1e20), [7 / 16, 11 / 16, 19 / 16, 39 / 16, 2.0**-27, 2.0**66]),
     ("asin", True, (-1.0, 1.0), [0.5, 0.975, 2.0**-26]),
@@ -98,7 +104,9 @@ MONOTONE = [
 ]
 
 
-@pytest.mark.parametrize(("name", "increasing", "interval", "switches"), MONOTONE, ids=[m[0] for m in MONOTONE])
+@pytest.mark.parametrize(
+    ("name", "increasing", "interval", "switches"), MONOTONE, ids=[m[0] for m in MONOTONE]
+)
 def test_monotone_dense(host_math, name, increasing, interval, switches):
     rng = np.random.default_rng(3)
     lo, hi = interval

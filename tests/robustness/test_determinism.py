@@ -26,8 +26,13 @@ for k, source in enumerate(sources):
 def compile_all(sources: list[Path], out: Path, cwd: Path, hashseed: str) -> dict[str, bytes]:
     cwd.mkdir(parents=True)
     env = dict(os.environ, PYTHONHASHSEED=hashseed)
-    done = subprocess.run([sys.executable, "-c", DRIVER, str(out), *map(str, sources)], cwd=cwd, env=env,
-                          capture_output=True, text=True)
+    done = subprocess.run(
+        [sys.executable, "-c", DRIVER, str(out), *map(str, sources)],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+    )
     assert done.returncode == 0, done.stderr
     return {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file()}
 
@@ -49,10 +54,17 @@ def test_byte_identical_output_across_hash_seeds_and_directories(tmp_path):
 @pytest.mark.parametrize("target", ["py", "c"])
 def test_output_does_not_depend_on_the_directory_it_is_compiled_from(tmp_path, target):
     outputs = []
-    for cwd, source in ((ROOT, "examples/pitch.aero"), (tmp_path, str(ROOT / "examples/pitch.aero"))):
+    for cwd, source in (
+        (ROOT, "examples/pitch.aero"),
+        (tmp_path, str(ROOT / "examples/pitch.aero")),
+    ):
         out = tmp_path / f"out{len(outputs)}"
-        done = subprocess.run([sys.executable, "-m", "aerolang.cli", source, "--target", target, "-o", str(out)],
-                              cwd=cwd, capture_output=True, text=True)
+        done = subprocess.run(
+            [sys.executable, "-m", "aerolang.cli", source, "--target", target, "-o", str(out)],
+            cwd=cwd,
+            capture_output=True,
+            text=True,
+        )
         assert done.returncode == 0, done.stderr
         outputs.append({p.name: p.read_bytes() for p in sorted(out.iterdir())})
     assert outputs[0] == outputs[1]

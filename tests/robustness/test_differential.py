@@ -2,15 +2,19 @@
 --exact and the C backend at -O0 and -O2 (through cffi) must agree bit for bit on every field after
 every step. Short runs here; `make fuzz` runs the long campaign."""
 
+from aerolang.ir.types import F32, I32
+
 from aerolang.fuzz.differential import run_program, same_value
 from aerolang.fuzz.generate import generate
-from aerolang.ir.types import F32, I32
+
 
 def _failures(seeds, engines, steps=30):
     found = []
     for seed in seeds:
         outcome = run_program(generate(seed, size=0), seed, steps=steps, engines=engines)
-        assert outcome.compiled, f"seed {seed}: the compiler rejected a generated program:\n{outcome.rejected}"
+        assert outcome.compiled, (
+            f"seed {seed}: the compiler rejected a generated program:\n{outcome.rejected}"
+        )
         assert not outcome.skipped, outcome.skipped
         found += [f"seed {seed}: {m.describe()}" for m in outcome.mismatches]
     return found

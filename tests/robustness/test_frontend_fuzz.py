@@ -12,8 +12,13 @@ from hypothesis import strategies as st
 from aerolang.fuzz.frontend import ATOMS, KEYWORDS, PUNCTUATION, Checker, corpus, mutate
 
 ROOT = Path(__file__).resolve().parents[2]
-FUZZ = settings(max_examples=700, deadline=None, derandomize=True, database=None,
-                suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+FUZZ = settings(
+    max_examples=700,
+    deadline=None,
+    derandomize=True,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+)
 PROGRAMS = corpus(ROOT)
 
 
@@ -26,7 +31,10 @@ def checker():
 
 def assert_clean(checker, data: bytes) -> None:
     verdict = checker.check(data)
-    assert verdict.problem(checker.time_limit) is None, (verdict.problem(checker.time_limit), data[:500])
+    assert verdict.problem(checker.time_limit) is None, (
+        verdict.problem(checker.time_limit),
+        data[:500],
+    )
 
 
 @FUZZ

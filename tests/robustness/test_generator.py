@@ -14,13 +14,60 @@ def test_same_seed_same_program():
 
 
 def test_programs_cover_the_language():
-    for construct in ("PARAM ", "INPUT ", "OUTPUT ", "STATE ", "POOL<", "INSTANCE sub", "PROC g", "PROC proc",
-                      " TO ", "^ (1/2)", "^ (1/3)", "^ -1", "FOR ", "IF ", "ELIF ", "ELSE", "WHILE ", "F64",
-                      "I32(", "F32(", "@EMBEDDED", "UNIT ", "CONST ", "PERIOD", " % ", " AND ", " OR ", "NOT ",
-                      "len(", "sub", "= 0\n"):
+    for construct in (
+        "PARAM ",
+        "INPUT ",
+        "OUTPUT ",
+        "STATE ",
+        "POOL<",
+        "INSTANCE sub",
+        "PROC g",
+        "PROC proc",
+        " TO ",
+        "^ (1/2)",
+        "^ (1/3)",
+        "^ -1",
+        "FOR ",
+        "IF ",
+        "ELIF ",
+        "ELSE",
+        "WHILE ",
+        "F64",
+        "I32(",
+        "F32(",
+        "@EMBEDDED",
+        "UNIT ",
+        "CONST ",
+        "PERIOD",
+        " % ",
+        " AND ",
+        " OR ",
+        "NOT ",
+        "len(",
+        "sub",
+        "= 0\n",
+    ):
         assert construct in TEXT, construct
-    for func in ("sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "log", "sqrt", "hypot", "abs",
-                 "floor", "min", "max", "clamp", "is_nan", "is_finite"):
+    for func in (
+        "sin",
+        "cos",
+        "tan",
+        "asin",
+        "acos",
+        "atan",
+        "atan2",
+        "exp",
+        "log",
+        "sqrt",
+        "hypot",
+        "abs",
+        "floor",
+        "min",
+        "max",
+        "clamp",
+        "is_nan",
+        "is_finite",
+    ):
         assert re.search(rf"\b{func}\(", TEXT), func
 
 

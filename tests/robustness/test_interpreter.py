@@ -6,10 +6,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from aerolang.backends.python import portable_math
-from aerolang.compiler import compile_source
 from aerolang.ir.interpreter import Interpreter, InterpreterError
+
+from aerolang.compiler import compile_source
 
 ROOT = Path(__file__).resolve().parents[2]
 f32 = np.float32
@@ -27,7 +27,9 @@ def component(body: str, name: str = "C", embedded: bool = False):
 
 
 def test_pitch_example_matches_binary32_by_hand():
-    it = Interpreter(compile_source((ROOT / "examples/pitch.aero").read_bytes(), "pitch.aero").module)
+    it = Interpreter(
+        compile_source((ROOT / "examples/pitch.aero").read_bytes(), "pitch.aero").module
+    )
     p = it.module_instances()["pitch_loop"]
     assert p.fields["KP"] == 2.5  # the INSTANCE override
     it.write(p, "pitch_ref", 0.1)
@@ -45,7 +47,9 @@ def test_pitch_example_matches_binary32_by_hand():
 
 
 def test_pitch_example_saturates():
-    it = Interpreter(compile_source((ROOT / "examples/pitch.aero").read_bytes(), "pitch.aero").module)
+    it = Interpreter(
+        compile_source((ROOT / "examples/pitch.aero").read_bytes(), "pitch.aero").module
+    )
     p = it.instantiate("PitchPI")
     it.write(p, "pitch_ref", 1.0)
     it.step(p)
@@ -118,7 +122,12 @@ def test_float_division_by_zero_is_ieee():
     q = x / y
     q32 = F32(x) / F32(y)
   END""")
-    for x, y, expected in [(1.0, 0.0, math.inf), (-1.0, 0.0, -math.inf), (1.0, -0.0, -math.inf), (1e300, 1e-300, math.inf)]:
+    for x, y, expected in [
+        (1.0, 0.0, math.inf),
+        (-1.0, 0.0, -math.inf),
+        (1.0, -0.0, -math.inf),
+        (1e300, 1e-300, math.inf),
+    ]:
         it.write(c, "x", x)
         it.write(c, "y", y)
         it.step(c)
@@ -140,8 +149,17 @@ def test_i32_of_float_truncates_saturates_and_maps_nan_to_zero():
   LOOP l PERIOD 1[s]
     i = I32(x)
   END""")
-    for x, expected in [(-2.7, -2), (2.7, 2), (1e10, 2147483647), (-1e10, -2147483648), (math.nan, 0),
-                        (math.inf, 2147483647), (-math.inf, -2147483648), (-0.5, 0), (2147483647.9, 2147483647)]:
+    for x, expected in [
+        (-2.7, -2),
+        (2.7, 2),
+        (1e10, 2147483647),
+        (-1e10, -2147483648),
+        (math.nan, 0),
+        (math.inf, 2147483647),
+        (-math.inf, -2147483648),
+        (-0.5, 0),
+        (2147483647.9, 2147483647),
+    ]:
         it.write(c, "x", x)
         it.step(c)
         assert c.fields["i"] == expected, x
@@ -168,7 +186,7 @@ def test_rate_groups_run_in_period_order_from_tick_zero():
     for _ in range(5):  # ticks 1..5
         it.step(c)
     # tick 1: 1; 2: 12; 3: 13; 4: 12; 5: 1
-    assert c.fields["log"] == int("1" "12" "13" "12" "1")
+    assert c.fields["log"] == int("11213121")
     assert c.fields["ticks"] == 6
     assert c.tick == 0  # the counter wraps at lcm(1, 2, 3) = 6
 
@@ -240,7 +258,8 @@ def test_if_elif_conditions_run_only_when_reached():
 
 
 def test_pools_for_and_embedded_safe_indices():
-    it, c = component("""
+    it, c = component(
+        """
   STATE buf: POOL<F32@m, 4> = 0.5[m]
   STATE head: I32 = 0
   OUTPUT total: F32@m = 0
@@ -253,11 +272,17 @@ def test_pools_for_and_embedded_safe_indices():
     FOR i IN 0..len(buf)
       total = total + buf[i]
     END
-  END""", embedded=True)
+  END""",
+        embedded=True,
+    )
     assert c.fields["buf"] == [0.5] * 4
     it.write(c, "sample", 2.0)
     it.step(c)
-    assert c.fields["buf"] == [2.0, 0.5, 0.5, 0.5] and c.fields["total"] == 3.5 and c.fields["head"] == 1
+    assert (
+        c.fields["buf"] == [2.0, 0.5, 0.5, 0.5]
+        and c.fields["total"] == 3.5
+        and c.fields["head"] == 1
+    )
     for _ in range(4):
         it.step(c)
     assert c.fields["buf"] == [2.0] * 4 and c.fields["total"] == 8.0 and c.fields["head"] == 1
@@ -274,7 +299,9 @@ def test_out_of_range_index_outside_embedded_is_a_run_time_error_naming_pool_and
     it.step(c)
     assert c.fields["buf"] == [0, 0, 1]
     it.write(c, "k", 3)
-    with pytest.raises(InterpreterError, match=r"line 8: index 3 is out of range for POOL 'buf' \(3 elements\)"):
+    with pytest.raises(
+        InterpreterError, match=r"line 8: index 3 is out of range for POOL 'buf' \(3 elements\)"
+    ):
         it.step(c)
     it.write(c, "k", -1)  # never a Python negative index
     with pytest.raises(InterpreterError):
@@ -378,7 +405,9 @@ def test_functions_use_the_portable_library_in_each_precision():
     it.write(c, "y", 2.5)
     it.step(c)
     x = float(f32(0.7))
-    assert c.fields["s32"] == float(f32(f32(portable_math.sinf(x)) + f32(portable_math.atan2f(x, 1.0))))
+    assert c.fields["s32"] == float(
+        f32(f32(portable_math.sinf(x)) + f32(portable_math.atan2f(x, 1.0)))
+    )
     assert c.fields["s64"] == portable_math.exp(2.5) * portable_math.log(2.5)
     assert c.fields["root"] == float(np.sqrt(f32(0.7)))
     assert math.isnan(c.fields["neg_root"])

@@ -5,8 +5,15 @@ from collections import Counter
 
 from aerolang.fuzz.mutate import check_mutants
 
-KINDS = {"swap-unit": "E0101", "rescale-unit": "E0102", "drop-to": "E0102", "to-dimension": "E0103",
-         "exponent": "E0101", "operand": "E0100", "function": "E0104"}
+KINDS = {
+    "swap-unit": "E0101",
+    "rescale-unit": "E0102",
+    "drop-to": "E0102",
+    "to-dimension": "E0103",
+    "exponent": "E0101",
+    "operand": "E0100",
+    "function": "E0104",
+}
 
 
 def test_every_mutant_gets_the_right_code_at_its_line():

@@ -22,8 +22,12 @@ def check(tmp_path: Path, data: bytes | str, timeout: float = TIME_LIMIT) -> tup
     path = tmp_path / "input.aero"
     path.write_bytes(data.encode() if isinstance(data, str) else data)
     try:
-        done = subprocess.run([sys.executable, "-m", "aerolang.cli", "check", str(path)],
-                              capture_output=True, text=True, timeout=timeout)
+        done = subprocess.run(
+            [sys.executable, "-m", "aerolang.cli", "check", str(path)],
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+        )
     except subprocess.TimeoutExpired:
         return None, ""
     return done.returncode, done.stdout + done.stderr
@@ -70,8 +74,13 @@ def step_once(source: str, engine: str, tmp_path: Path, inputs: dict) -> dict:
     from aerolang.fuzz.differential import InterpreterEngine, c_engine, python_engine
 
     module = compile_source(source.encode(), "t.aero", "c").module
-    runner = (InterpreterEngine(module) if engine == "interpreter" else python_engine(module, tmp_path)
-              if engine == "py" else c_engine(module, engine[1:], tmp_path / "c"))
+    runner = (
+        InterpreterEngine(module)
+        if engine == "interpreter"
+        else python_engine(module, tmp_path)
+        if engine == "py"
+        else c_engine(module, engine[1:], tmp_path / "c")
+    )
     obj = runner.new("C")
     for name, value in inputs.items():
         runner.write(obj, name, value)
@@ -79,8 +88,10 @@ def step_once(source: str, engine: str, tmp_path: Path, inputs: dict) -> dict:
     return {f.name: runner.read(obj, (f.name,)) for f in module.components[0].fields}
 
 
-COMPARE_BOOLS = loop("    o = (a >= b) != FALSE\n    p = (a < b) == (b < a)\n",
-                     "  INPUT a: I32\n  INPUT b: I32\n  OUTPUT o: BOOL = FALSE\n  OUTPUT p: BOOL = TRUE\n")
+COMPARE_BOOLS = loop(
+    "    o = (a >= b) != FALSE\n    p = (a < b) == (b < a)\n",
+    "  INPUT a: I32\n  INPUT b: I32\n  OUTPUT o: BOOL = FALSE\n  OUTPUT p: BOOL = TRUE\n",
+)
 
 
 @pytest.mark.parametrize("engine", ["interpreter", "py", "c-O0"])
@@ -100,7 +111,11 @@ def test_c_keeps_a_discarded_proc_call_before_an_if():
 
 def nested(kind: str, depth: int) -> str:
     opener = {"FOR": "FOR i{k} IN 0..1", "IF": "IF o >= 0.0"}[kind]
-    body = "".join(f"    {opener.format(k=k)}\n" for k in range(depth)) + "    o = o + 1.0\n" + "    END\n" * depth
+    body = (
+        "".join(f"    {opener.format(k=k)}\n" for k in range(depth))
+        + "    o = o + 1.0\n"
+        + "    END\n" * depth
+    )
     return loop(body, "  OUTPUT o: F64 = 0\n")
 
 
@@ -121,12 +136,26 @@ def test_more_nested_loops_than_cpython_compiles_is_a_diagnostic():
 def test_python_nesting_limit_is_a_diagnostic(tmp_path):
     path = tmp_path / "deep.aero"
     path.write_text(nested("IF", 120))
-    done = subprocess.run([sys.executable, "-m", "aerolang.cli", str(path), "--target", "py", "-o", str(tmp_path / "o")],
-                          capture_output=True, text=True, timeout=60)
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "aerolang.cli",
+            str(path),
+            "--target",
+            "py",
+            "-o",
+            str(tmp_path / "o"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert done.returncode == 1 and "error[E" in done.stderr, done.stderr
 
 
 # --- the compiler never shows an internal error or hangs (frontend/, ir/) --------------------------------
+
 
 @pytest.mark.parametrize("value", ["floor(1.0 / 0.0)", "floor(sqrt(-1.0))"])
 def test_constant_floor_of_inf_and_nan(tmp_path, value):
@@ -146,7 +175,9 @@ def test_very_long_unit_exponent(tmp_path):
     assert code == 1 and "error[E" in out, out
 
 
-@pytest.mark.parametrize("program", ["MODULE t\nUNIT u = 1e-99999999 * m\nCONST X: F64 = 1e99999999\n"])
+@pytest.mark.parametrize(
+    "program", ["MODULE t\nUNIT u = 1e-99999999 * m\nCONST X: F64 = 1e99999999\n"]
+)
 def test_huge_decimal_exponents_answer_quickly(tmp_path, program):
     code, out = check(tmp_path, program)
     assert code in (0, 1), "no answer within the time limit" if code is None else out
@@ -189,17 +220,23 @@ def test_a_conversion_on_its_own_line_is_an_error():
 def test_indices_of_a_state_in_a_long_body_are_checked_in_bounded_time(tmp_path):
     """Was quadratic (1 MB: 337 s): every `buf[clamp(k - 1, 0, 63)]` bounded the STATE `k` again
     by joining all of its assignments. 256 KB took about 20 s."""
-    chunk = ("    FOR i IN 0..64\n      p[i] = p[(i + 1) % 64] * 0.5 + x\n    END\n"
-             "    k = (k + 1) % 64\n    y = p[k] + p[clamp(k - 1, 0, 63)]\n")
-    head = ("@EMBEDDED\nMODULE q\nCOMPONENT C\n  INPUT x: F32@m\n  STATE p: POOL<F32@m, 64>\n  STATE k: I32 = 0\n"
-            "  OUTPUT y: F32@m = 0\n  LOOP l PERIOD 10[ms]\n")
+    chunk = (
+        "    FOR i IN 0..64\n      p[i] = p[(i + 1) % 64] * 0.5 + x\n    END\n"
+        "    k = (k + 1) % 64\n    y = p[k] + p[clamp(k - 1, 0, 63)]\n"
+    )
+    head = (
+        "@EMBEDDED\nMODULE q\nCOMPONENT C\n  INPUT x: F32@m\n  STATE p: POOL<F32@m, 64>\n  STATE k: I32 = 0\n"
+        "  OUTPUT y: F32@m = 0\n  LOOP l PERIOD 10[ms]\n"
+    )
     code, out = check(tmp_path, head + chunk * ((256 << 10) // len(chunk)) + "  END\nEND\n")
     assert code == 0, "no answer within 5 s" if code is None else out
 
 
 def test_a_long_flat_sum_is_refused_at_once(tmp_path):
     """Was refused only after the whole parse tree was built (13 s for 170,000 terms)."""
-    code, out = check(tmp_path, "MODULE m\nCONST A: F32 = " + " + ".join(["1.0"] * 170_000) + "\n", timeout=5.0)
+    code, out = check(
+        tmp_path, "MODULE m\nCONST A: F32 = " + " + ".join(["1.0"] * 170_000) + "\n", timeout=5.0
+    )
     assert code == 1 and "E0002" in out
 
 
@@ -207,7 +244,10 @@ def test_one_megabyte_of_comments_or_bytes_in_five_seconds(tmp_path):
     import random
 
     rng = random.Random(7)
-    for data in (b"MODULE t\n" + (b"# " + b"x" * 98 + b"\n") * 10500, bytes(rng.randrange(256) for _ in range(1 << 20))):
+    for data in (
+        b"MODULE t\n" + (b"# " + b"x" * 98 + b"\n") * 10500,
+        bytes(rng.randrange(256) for _ in range(1 << 20)),
+    ):
         code, out = check(tmp_path, data, timeout=5.0)
         assert code in (0, 1), "no answer within 5 s" if code is None else out
 
@@ -219,6 +259,7 @@ def test_rate_ratio_beyond_the_tick_counter_is_rejected(tmp_path):
 
 # --- wrong or missing diagnostics (ir/) ------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("literal", ["2147483648", "4294967296 + 1"])
 def test_i32_literal_out_of_range_is_an_error(literal):
     assert errors(f"MODULE t\nCONST X: I32 = {literal}\n"), "accepted"
@@ -226,11 +267,14 @@ def test_i32_literal_out_of_range_is_an_error(literal):
 
 def test_pool_size_beyond_i32_is_an_error():
     program = "MODULE t\nCOMPONENT C\n  STATE p: POOL<F32, 100000000000000>\nEND\n"
-    assert ("E0304" in [code for _, code in errors(program)])
+    assert "E0304" in [code for _, code in errors(program)]
 
 
 def test_abs_of_an_integer_literal_is_i32():
-    assert errors(loop("    LET k: I32 = abs(3)\n    n = abs(-7) % 4\n", "  OUTPUT n: I32 = 0\n")) == []
+    assert (
+        errors(loop("    LET k: I32 = abs(3)\n    n = abs(-7) % 4\n", "  OUTPUT n: I32 = 0\n"))
+        == []
+    )
 
 
 def test_generic_proc_infers_units_from_literal_arguments():
@@ -253,7 +297,9 @@ def test_float_of_an_integer_literal_expression():
 
 
 def test_literal_precision_follows_the_other_operand_through_a_call():
-    assert errors(loop("    b = sqrt(4.0) < y\n", "  INPUT y: F64\n  OUTPUT b: BOOL = FALSE\n")) == []
+    assert (
+        errors(loop("    b = sqrt(4.0) < y\n", "  INPUT y: F64\n  OUTPUT b: BOOL = FALSE\n")) == []
+    )
 
 
 # --- shrunk programs saved by the fuzzer ----------------------------------------------------------------
@@ -273,6 +319,5 @@ def test_saved_programs(path):
     if text.startswith("# xfail:"):
         if not problems:
             pytest.fail(f"{path.name} passes now: remove its `# xfail:` line")
-        pytest.xfail(text.splitlines()[0][len("# xfail:"):].strip())
+        pytest.xfail(text.splitlines()[0][len("# xfail:") :].strip())
     assert not problems, problems
-

@@ -4,7 +4,6 @@ import math
 
 import numpy as np
 import pytest
-
 from aerolang.sim.actuators import Actuator, ActuatorPair
 from aerolang.sim.integrator import rk4_step
 
@@ -24,8 +23,12 @@ def test_rk4_is_fourth_order_on_the_actuator_lag():
     """Small commands stay below the rate limits: x' = (u - x) / tau, x(t) = u + (x0 - u) e^(-t/tau)."""
     pair = ActuatorPair(SPAN, CAMBER)
     x0, u, duration = (0.85, 0.18), (0.86, 0.185), 1.0
-    exact = np.array([u[i] + (x0[i] - u[i]) * math.exp(-duration / a.time_constant)
-                      for i, a in enumerate((SPAN, CAMBER))])
+    exact = np.array(
+        [
+            u[i] + (x0[i] - u[i]) * math.exp(-duration / a.time_constant)
+            for i, a in enumerate((SPAN, CAMBER))
+        ]
+    )
     steps = (0.04, 0.02, 0.01, 0.005)
     errors = [np.max(np.abs(_fly(pair, x0, u, duration, dt) - exact)) for dt in steps]
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
@@ -35,7 +38,10 @@ def test_rk4_is_fourth_order_on_the_actuator_lag():
 
 def test_rk4_order_on_a_time_dependent_ode():
     """x' = cos t x (exact x = e^(sin t)): the stage times are exercised too."""
-    f = lambda t, x: np.cos(t) * x
+
+    def f(t, x):
+        return np.cos(t) * x
+
     errors = []
     for dt in (0.1, 0.05, 0.025):
         x = np.array([1.0])
@@ -69,11 +75,14 @@ def test_position_limits_hold():
     assert low[0] == pytest.approx(0.7, abs=1e-9) and low[1] == pytest.approx(0.12, abs=1e-9)
 
 
-@pytest.mark.parametrize("kwargs", [
-    {"time_constant": 0.0, "rate_limit": 1.0, "minimum": 0.0, "maximum": 1.0},
-    {"time_constant": 0.1, "rate_limit": -1.0, "minimum": 0.0, "maximum": 1.0},
-    {"time_constant": 0.1, "rate_limit": 1.0, "minimum": 1.0, "maximum": 1.0},
-])
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"time_constant": 0.0, "rate_limit": 1.0, "minimum": 0.0, "maximum": 1.0},
+        {"time_constant": 0.1, "rate_limit": -1.0, "minimum": 0.0, "maximum": 1.0},
+        {"time_constant": 0.1, "rate_limit": 1.0, "minimum": 1.0, "maximum": 1.0},
+    ],
+)
 def test_bad_actuator_parameters_are_rejected(kwargs):
     with pytest.raises(ValueError):
         Actuator(**kwargs)

@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-
 from aerolang.sim.beam import CantileverBeam, TubeSpar
 from scipy.integrate import quad
 
@@ -71,8 +70,13 @@ def test_nonuniform_load_and_stiffness_against_numerical_integration():
 
 def test_nonuniform_torque_against_numerical_integration():
     """Linearly varying torque on a tapered GJ: phi(y) = integral_0^y T(s) / GJ(s) ds."""
-    torque = lambda y: 0.3 * (1.0 - y / LENGTH) + 0.05
-    gj = lambda y: GJ * (1.0 - 0.4 * y / LENGTH)
+
+    def torque(y):
+        return 0.3 * (1.0 - y / LENGTH) + 0.05
+
+    def gj(y):
+        return GJ * (1.0 - 0.4 * y / LENGTH)
+
     beam = CantileverBeam.create(LENGTH, 64, EI, gj(np.linspace(0, LENGTH, 65)))
     phi = beam.solve(np.zeros(beam.y.size), torque(beam.y)).twist
 
@@ -89,7 +93,9 @@ def test_superposition_and_sign_conventions():
     q1, q2 = np.linspace(1, 2, 25), np.full(25, -0.5)
     combined = beam.solve(q1 + q2, q1 - q2)
     separate = [beam.solve(q1, q1), beam.solve(q2, -q2)]
-    assert np.allclose(combined.deflection, separate[0].deflection + separate[1].deflection, rtol=1e-12)
+    assert np.allclose(
+        combined.deflection, separate[0].deflection + separate[1].deflection, rtol=1e-12
+    )
     assert np.allclose(combined.twist, separate[0].twist + separate[1].twist, rtol=1e-12)
     assert beam.solve(np.ones(25), np.ones(25)).tip_deflection > 0.0  # upward load bends up
     assert beam.solve(np.ones(25), np.ones(25)).tip_twist > 0.0  # nose-up torque twists nose up
@@ -113,12 +119,37 @@ def test_tube_spar_section_properties():
     assert spar.torsional_stiffness == pytest.approx(5e9 * 2 * second_moment)
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    ({"length": 0.0, "n_elements": 10, "bending_stiffness": 1.0, "torsional_stiffness": 1.0}, "length"),
-    ({"length": 1.0, "n_elements": 2, "bending_stiffness": 1.0, "torsional_stiffness": 1.0}, "elements"),
-    ({"length": 1.0, "n_elements": 10, "bending_stiffness": -1.0, "torsional_stiffness": 1.0}, "EI"),
-    ({"length": 1.0, "n_elements": 10, "bending_stiffness": 1.0, "torsional_stiffness": np.nan}, "GJ"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (
+            {"length": 0.0, "n_elements": 10, "bending_stiffness": 1.0, "torsional_stiffness": 1.0},
+            "length",
+        ),
+        (
+            {"length": 1.0, "n_elements": 2, "bending_stiffness": 1.0, "torsional_stiffness": 1.0},
+            "elements",
+        ),
+        (
+            {
+                "length": 1.0,
+                "n_elements": 10,
+                "bending_stiffness": -1.0,
+                "torsional_stiffness": 1.0,
+            },
+            "EI",
+        ),
+        (
+            {
+                "length": 1.0,
+                "n_elements": 10,
+                "bending_stiffness": 1.0,
+                "torsional_stiffness": np.nan,
+            },
+            "GJ",
+        ),
+    ],
+)
 def test_bad_beam_parameters_are_rejected(kwargs, message):
     with pytest.raises(ValueError, match=message):
         CantileverBeam.create(**kwargs)

@@ -2,9 +2,12 @@
 
 import numpy as np
 import pytest
-
 from aerolang.sim.camber import (
-    camber_line, camber_slope, max_camber, moment_coefficient_quarter_chord, zero_lift_angle,
+    camber_line,
+    camber_slope,
+    max_camber,
+    moment_coefficient_quarter_chord,
+    zero_lift_angle,
 )
 from aerolang.sim.loads import ElasticShape
 from aerolang.sim.mesh import LatticeSettings, build_lattice, spanwise_stations
@@ -36,10 +39,15 @@ def test_mean_aerodynamic_chord_matches_its_integral():
     assert wing.mean_aerodynamic_chord == pytest.approx(2.0 * integral / wing.area, rel=1e-6)
 
 
-@pytest.mark.parametrize("field, kwargs", [
-    ("span", {"span": -0.8}), ("taper", {"span": 0.8, "taper": 1.5}),
-    ("elastic_axis", {"span": 0.8, "elastic_axis": 1.2}), ("kind", {"span": 0.8, "kind": "delta"}),
-])
+@pytest.mark.parametrize(
+    "field, kwargs",
+    [
+        ("span", {"span": -0.8}),
+        ("taper", {"span": 0.8, "taper": 1.5}),
+        ("elastic_axis", {"span": 0.8, "elastic_axis": 1.2}),
+        ("kind", {"span": 0.8, "kind": "delta"}),
+    ],
+)
 def test_bad_planform_is_rejected_naming_the_field(field, kwargs):
     with pytest.raises(ValueError, match=f"planform.{field}"):
         Planform(**kwargs)
@@ -100,11 +108,14 @@ def test_elastic_twist_rotates_sections_about_the_elastic_axis():
     assert np.allclose(bent.corners[..., 1], rigid.corners[..., 1])
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    ({"y_nodes": [0.0, 0.2, 0.4], "w": [0.0, 0.1], "phi": [0.0, 0.0, 0.0]}, "one value per"),
-    ({"y_nodes": [0.1, 0.2], "w": [0.0, 0.0], "phi": [0.0, 0.0]}, "start at the root"),
-    ({"y_nodes": [0.0, 0.2], "w": [0.0, np.nan], "phi": [0.0, 0.0]}, "elastic.w"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"y_nodes": [0.0, 0.2, 0.4], "w": [0.0, 0.1], "phi": [0.0, 0.0, 0.0]}, "one value per"),
+        ({"y_nodes": [0.1, 0.2], "w": [0.0, 0.0], "phi": [0.0, 0.0]}, "start at the root"),
+        ({"y_nodes": [0.0, 0.2], "w": [0.0, np.nan], "phi": [0.0, 0.0]}, "elastic.w"),
+    ],
+)
 def test_bad_elastic_shape_is_rejected(kwargs, message):
     with pytest.raises(ValueError, match=message):
         ElasticShape(**kwargs)
@@ -116,10 +127,15 @@ def test_elastic_shape_must_span_the_wing():
         build_lattice(Planform(0.8), 0.18, LatticeSettings(), shape)
 
 
-@pytest.mark.parametrize("field, kwargs", [
-    ("n_span", {"n_span": 7}), ("n_chord", {"n_chord": 0}), ("span_spacing", {"span_spacing": "sine"}),
-    ("core_radius", {"core_radius": -1.0}),
-])
+@pytest.mark.parametrize(
+    "field, kwargs",
+    [
+        ("n_span", {"n_span": 7}),
+        ("n_chord", {"n_chord": 0}),
+        ("span_spacing", {"span_spacing": "sine"}),
+        ("core_radius", {"core_radius": -1.0}),
+    ],
+)
 def test_bad_lattice_settings_are_rejected(field, kwargs):
     with pytest.raises(ValueError, match=f"lattice.{field}"):
         LatticeSettings(**kwargs)

@@ -6,15 +6,19 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from aerolang.sim import camber, xfoil_polar
 from aerolang.sim.loads import AeroLoads
 from aerolang.sim.polar import naca2412_polar, wing_profile_drag
 
 # An independent XFOIL 6.99 run of NACA 2412 from XFOIL's own NACA generator (not this project's
 # coordinates), Re = 1.6e5, Ncrit = 9: alpha 2..6 deg -> (cl, cd).
-XFOIL_NACA2412_RE160K = [(0.5165, 0.01129), (0.6117, 0.01187), (0.7068, 0.01265),
-                         (0.8010, 0.01352), (0.8922, 0.01452)]
+XFOIL_NACA2412_RE160K = [
+    (0.5165, 0.01129),
+    (0.6117, 0.01187),
+    (0.7068, 0.01265),
+    (0.8010, 0.01352),
+    (0.8922, 0.01452),
+]
 ETA_NACA2412 = 0.02 / camber.THICKNESS_RATIO  # 2 % camber on a 12 % section
 
 
@@ -39,7 +43,9 @@ def test_interpolated_naca2412_matches_an_independent_xfoil_run():
 def test_lookup_reproduces_grid_points_and_clamps_outside():
     polar = naca2412_polar()
     i, j, k = 2, 3, 20
-    value = polar.drag_coefficient(np.array([polar.cl[k]]), polar.eta[j], np.exp(polar.log_reynolds[i]))
+    value = polar.drag_coefficient(
+        np.array([polar.cl[k]]), polar.eta[j], np.exp(polar.log_reynolds[i])
+    )
     assert value[0] == pytest.approx(polar.cd[i, j, k], rel=1e-12)
     beyond = polar.drag_coefficient(np.array([5.0]), 0.5, 1e7)
     assert beyond[0] == pytest.approx(polar.cd[-1, -1, -1], rel=1e-12)
@@ -75,10 +81,27 @@ def _uniform_loads(cl: float, chord: float, V: float, rho: float = 1.225, n: int
     y = (np.arange(n) + 0.5) * 0.05
     zeros = np.zeros(n)
     q = 0.5 * rho * V * V
-    return AeroLoads(CL=cl, CDi=0.0, lift=0.0, induced_drag=0.0, area=2 * n * 0.05 * chord, alpha=0.0, V=V, rho=rho,
-                     y=y, strip_width=width, chord=np.full(n, chord), lift_per_span=np.full(n, q * chord * cl),
-                     moment_per_span=zeros, cl_local=np.full(n, cl), alpha_induced=zeros, circulation=zeros,
-                     elastic_axis=0.3, drag_method="trefftz", CDi_near_field=0.0)
+    return AeroLoads(
+        CL=cl,
+        CDi=0.0,
+        lift=0.0,
+        induced_drag=0.0,
+        area=2 * n * 0.05 * chord,
+        alpha=0.0,
+        V=V,
+        rho=rho,
+        y=y,
+        strip_width=width,
+        chord=np.full(n, chord),
+        lift_per_span=np.full(n, q * chord * cl),
+        moment_per_span=zeros,
+        cl_local=np.full(n, cl),
+        alpha_induced=zeros,
+        circulation=zeros,
+        elastic_axis=0.3,
+        drag_method="trefftz",
+        CDi_near_field=0.0,
+    )
 
 
 def test_wing_profile_drag_is_q_s_cd_for_a_uniform_wing():
@@ -90,8 +113,10 @@ def test_wing_profile_drag_is_q_s_cd_for_a_uniform_wing():
     assert wing_profile_drag(loads, 0.18, mu) == pytest.approx(expected, rel=1e-12)
 
 
-@pytest.mark.skipif(shutil.which("xfoil") is None or shutil.which("gcc") is None,
-                    reason="XFOIL (Debian package xfoil) is needed to regenerate the table")
+@pytest.mark.skipif(
+    shutil.which("xfoil") is None or shutil.which("gcc") is None,
+    reason="XFOIL (Debian package xfoil) is needed to regenerate the table",
+)
 def test_table_row_is_reproducible_with_xfoil():
     polar = naca2412_polar()
     with tempfile.TemporaryDirectory() as tmp:

@@ -6,7 +6,6 @@ import sys
 
 import numpy as np
 import pytest
-
 from aerolang.sim import reference_controller as ref
 from aerolang.sim.__main__ import main as cli_main
 from aerolang.sim.aeroelastic import CoupledAero
@@ -27,7 +26,9 @@ def short(duration: float = 4.0, **changes) -> Scenario:
 
 
 def rigid(duration: float = 4.0) -> Scenario:
-    return short(duration, structure={"rigid": True}, control={"enabled": False}, wing={"initial_span": 0.8})
+    return short(
+        duration, structure={"rigid": True}, control={"enabled": False}, wing={"initial_span": 0.8}
+    )
 
 
 def test_level_flight_trim_holds_lift_equal_to_weight():
@@ -50,7 +51,14 @@ def test_trim_span_and_schedule():
     span = trim_span(wing, weight, 1.225, 12.0, 0.8)
     assert level_flight_cl(weight, 1.225, 12.0, span * 0.2) == pytest.approx(0.8)
     schedule = AirspeedSchedule.from_config(Scenario().flight)
-    assert [schedule(t) for t in (0.0, 29.99, 30.0, 79.99, 80.0, 119.99)] == [12.0, 12.0, 13.0, 13.0, 11.5, 11.5]
+    assert [schedule(t) for t in (0.0, 29.99, 30.0, 79.99, 80.0, 119.99)] == [
+        12.0,
+        12.0,
+        13.0,
+        13.0,
+        11.5,
+        11.5,
+    ]
 
 
 def test_increasing_stiffness_converges_to_the_rigid_wing():
@@ -61,13 +69,19 @@ def test_increasing_stiffness_converges_to_the_rigid_wing():
     for k in (1.0, 10.0, 100.0, 1000.0):
         structure = {"bending_stiffness": 17.18 * k, "torsional_stiffness": 1.374 * k}
         tight = {"deflection_tolerance": 1e-12, "twist_tolerance": 1e-12}
-        solution = CoupledAero(Scenario().with_changes(structure=structure, aeroelastic=tight)).solve(*args)
+        solution = CoupledAero(
+            Scenario().with_changes(structure=structure, aeroelastic=tight)
+        ).solve(*args)
         assert solution.converged
         loads = solution.loads
-        differences.append(max(abs(loads.alpha - rigid_loads.alpha) / abs(rigid_loads.alpha),
-                               abs(loads.CDi - rigid_loads.CDi) / rigid_loads.CDi,
-                               np.max(np.abs(loads.lift_per_span - rigid_loads.lift_per_span))
-                               / np.max(rigid_loads.lift_per_span)))
+        differences.append(
+            max(
+                abs(loads.alpha - rigid_loads.alpha) / abs(rigid_loads.alpha),
+                abs(loads.CDi - rigid_loads.CDi) / rigid_loads.CDi,
+                np.max(np.abs(loads.lift_per_span - rigid_loads.lift_per_span))
+                / np.max(rigid_loads.lift_per_span),
+            )
+        )
         assert solution.tip_deflection == pytest.approx(0.0, abs=0.01 / k)
     ratios = np.array(differences[:-1]) / np.array(differences[1:])
     assert np.all(ratios > 7.0), (differences, ratios)  # ~10 per decade of stiffness
@@ -75,7 +89,9 @@ def test_increasing_stiffness_converges_to_the_rigid_wing():
 
 
 def test_elastic_wing_bends_up_and_iterates_to_tolerance():
-    scenario = Scenario().with_changes(aeroelastic={"deflection_tolerance": 1e-9, "twist_tolerance": 1e-9})
+    scenario = Scenario().with_changes(
+        aeroelastic={"deflection_tolerance": 1e-9, "twist_tolerance": 1e-9}
+    )
     solution = CoupledAero(scenario).solve(0.87, 0.196, 12.0)
     assert solution.converged and solution.iterations >= 2
     q, L, EI = 12.26 / 0.87, 0.435, 17.18
@@ -143,18 +159,31 @@ def test_nan_command_is_held_off_the_actuators():
 
 
 def _feed(controller, cl, airspeed=12.0, span=0.85, camber=0.19):
-    controller.cl_meas, controller.airspeed, controller.span_meas, controller.camber_meas = cl, airspeed, span, camber
+    controller.cl_meas, controller.airspeed, controller.span_meas, controller.camber_meas = (
+        cl,
+        airspeed,
+        span,
+        camber,
+    )
     controller.step()
     return controller.span_cmd, controller.camber_cmd
 
 
 def test_reference_controller_sensor_faults_hold_the_last_command():
     c = ref.ReferenceController()
-    assert _feed(c, 0.8, span=0.85) == (pytest.approx(0.85), pytest.approx(ref.camber_schedule(12.0)))
+    assert _feed(c, 0.8, span=0.85) == (
+        pytest.approx(0.85),
+        pytest.approx(ref.camber_schedule(12.0)),
+    )
     for _ in range(20):
         good = _feed(c, 0.9)
     assert not c.fault and c.mode == ref.MODE_NORMAL
-    for bad in ({"cl": math.nan}, {"cl": 0.9, "airspeed": math.inf}, {"cl": 0.9, "span": 3.0}, {"cl": -7.0}):
+    for bad in (
+        {"cl": math.nan},
+        {"cl": 0.9, "airspeed": math.inf},
+        {"cl": 0.9, "span": 3.0},
+        {"cl": -7.0},
+    ):
         assert _feed(c, **bad) == good
         assert c.fault and c.mode == ref.MODE_FAULT_HOLD
     _feed(c, 0.9)
@@ -167,7 +196,9 @@ def test_reference_controller_anti_windup():
     for _ in range(3000):  # 30 s of CL far too high: the span command saturates at 1.0 m
         _feed(c, 1.5)
     assert c.span_cmd == ref.SPAN_MAX
-    for _ in range(10):  # the error reverses: with a wound-up integrator the command would stay pinned
+    for _ in range(
+        10
+    ):  # the error reverses: with a wound-up integrator the command would stay pinned
         _feed(c, 0.5)
     assert c.span_cmd < ref.SPAN_MAX - 0.1
 
@@ -179,7 +210,9 @@ def test_reference_controller_pi_law_and_schedule():
     e = (0.8 + 0.01 / 0.11 * 0.1) - 0.8
     assert span == pytest.approx(0.85 + ref.KP * e + ref.KI * e * 0.01, rel=1e-12)
     assert ref.camber_schedule(12.0) == pytest.approx(0.18 * (1 + 0.1 / 1.1))
-    assert ref.camber_schedule(1.0) == ref.CAMBER_MAX and ref.camber_schedule(100.0) == pytest.approx(0.18, abs=3e-3)
+    assert ref.camber_schedule(1.0) == ref.CAMBER_MAX and ref.camber_schedule(
+        100.0
+    ) == pytest.approx(0.18, abs=3e-3)
 
 
 def test_settling_time_definition():
@@ -194,7 +227,9 @@ def test_settling_time_definition():
 
 def test_cli_writes_csv_and_plots(tmp_path, capsys):
     scenario = tmp_path / "tiny.toml"
-    scenario.write_text(rigid(0.5).with_changes(flight={"steps": [{"time": 0.2, "airspeed": 13.0}]}).to_toml())
+    scenario.write_text(
+        rigid(0.5).with_changes(flight={"steps": [{"time": 0.2, "airspeed": 13.0}]}).to_toml()
+    )
     assert cli_main([str(scenario), "-o", str(tmp_path / "out"), "--quiet"]) == 0
     header = (tmp_path / "out" / "tiny.csv").read_text().splitlines()[0]
     assert header.split(",") == [f"{name} [{unit}]" for name, (unit, _) in COLUMNS.items()]
@@ -206,7 +241,9 @@ def test_cli_writes_csv_and_plots(tmp_path, capsys):
 
 
 def test_impossible_flight_stops_with_a_clear_error():
-    too_slow = rigid(1.0).with_changes(flight={"airspeed": 5.0, "steps": []}, wing={"initial_span": 1.0})
+    too_slow = rigid(1.0).with_changes(
+        flight={"airspeed": 5.0, "steps": []}, wing={"initial_span": 1.0}
+    )
     with pytest.raises(SimulationError, match=r"t = 0.00 s .*V = 5 m/s.*30 deg"):
         simulate(too_slow)
 
@@ -218,30 +255,44 @@ def test_controller_failure_is_reported_with_its_time():
             if self.calls == 30:
                 raise IndexError("pool index 7 out of range")
 
-    with pytest.raises(SimulationError, match=r"t = 0.29 s: the controller's step\(\) raised IndexError"):
+    with pytest.raises(
+        SimulationError, match=r"t = 0.29 s: the controller's step\(\) raised IndexError"
+    ):
         simulate(short(1.0), Failing())
 
 
 def test_cli_bad_scenario_names_the_field_without_a_traceback(tmp_path):
     scenario = tmp_path / "bad.toml"
     scenario.write_text("[wing]\ninitial_span = 1.3\n")
-    run = subprocess.run([sys.executable, "-m", "aerolang.sim", str(scenario), "-o", str(tmp_path)], check=False,
-                         capture_output=True, text=True)
+    run = subprocess.run(
+        [sys.executable, "-m", "aerolang.sim", str(scenario), "-o", str(tmp_path)],
+        check=False,
+        capture_output=True,
+        text=True,
+    )
     assert run.returncode == 2
     assert "scenario field 'wing.initial_span'" in run.stderr and "Traceback" not in run.stderr
 
 
 def test_free_wake_mode_holds_level_flight_and_matches_the_steady_lattice_in_steady_flight():
     """After the wake warm-up, free-wake trim at constant state agrees with the steady lattice."""
-    common = {"flight": {"steps": []}, "control": {"enabled": False},
-              "wing": {"initial_span": 0.87, "initial_camber": 0.19}}
-    free = simulate(Scenario().with_changes(**common, simulation={"duration": 0.3, "aero_model": "free_wake"},
-                                            wake={"warmup": 1.5}))
+    common = {
+        "flight": {"steps": []},
+        "control": {"enabled": False},
+        "wing": {"initial_span": 0.87, "initial_camber": 0.19},
+    }
+    free = simulate(
+        Scenario().with_changes(
+            **common, simulation={"duration": 0.3, "aero_model": "free_wake"}, wake={"warmup": 1.5}
+        )
+    )
     steady = simulate(Scenario().with_changes(**common, simulation={"duration": 0.3}))
     assert np.allclose(free.series.lift, free.scenario.flight.weight, rtol=1e-6)
     assert free.series.alpha[-1] == pytest.approx(steady.series.alpha[-1], rel=0.02)
     assert free.series.induced_drag[-1] == pytest.approx(steady.series.induced_drag[-1], rel=0.02)
-    assert free.series.tip_deflection[-1] == pytest.approx(steady.series.tip_deflection[-1], rel=0.02)
+    assert free.series.tip_deflection[-1] == pytest.approx(
+        steady.series.tip_deflection[-1], rel=0.02
+    )
 
 
 def test_free_wake_coupling_converges_at_airspeed_steps():
@@ -297,9 +348,19 @@ def test_cli_loads_a_controller_by_name(tmp_path, capsys):
     scenario = tmp_path / "loop.toml"
     scenario.write_text(short(0.3).to_toml())
     spec = "aerolang.sim.reference_controller:ReferenceController"
-    assert cli_main([str(scenario), "-o", str(tmp_path), "--quiet", "--no-plots", "--controller", spec]) == 0
+    assert (
+        cli_main(
+            [str(scenario), "-o", str(tmp_path), "--quiet", "--no-plots", "--controller", spec]
+        )
+        == 0
+    )
     assert "controller step() 30 calls" in capsys.readouterr().out
-    assert cli_main([str(scenario), "-o", str(tmp_path), "--quiet", "--controller", "no.such.module:X"]) == 2
+    assert (
+        cli_main(
+            [str(scenario), "-o", str(tmp_path), "--quiet", "--controller", "no.such.module:X"]
+        )
+        == 2
+    )
     assert "cannot load controller" in capsys.readouterr().err
 
 

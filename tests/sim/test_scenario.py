@@ -4,7 +4,6 @@ import tomllib
 from pathlib import Path
 
 import pytest
-
 from aerolang.sim.scenario import (
     FlightConfig,
     Scenario,
@@ -23,15 +22,23 @@ def test_defaults_are_the_case_study():
     assert s.simulation.duration == 120.0 and s.simulation.dt == 0.01 and s.n_steps == 12000
     assert s.flight.mass == 1.25 and s.flight.airspeed == 12.0
     assert [(x.time, x.airspeed) for x in s.flight.steps] == [(30.0, 13.0), (80.0, 11.5)]
-    assert (s.wing.span_min, s.wing.span_max, s.wing.camber_min, s.wing.camber_max) == (0.7, 1.0, 0.12, 0.24)
+    assert (s.wing.span_min, s.wing.span_max, s.wing.camber_min, s.wing.camber_max) == (
+        0.7,
+        1.0,
+        0.12,
+        0.24,
+    )
 
 
-@pytest.mark.parametrize("text, value", [
-    ("airspeed = 12.5", 12.5),
-    ('airspeed = "12.5 m/s"', 12.5),
-    ('airspeed = "45 km/h"', 12.5),
-    ('airspeed = "1250 cm s^-1"', 12.5),
-])
+@pytest.mark.parametrize(
+    "text, value",
+    [
+        ("airspeed = 12.5", 12.5),
+        ('airspeed = "12.5 m/s"', 12.5),
+        ('airspeed = "45 km/h"', 12.5),
+        ('airspeed = "1250 cm s^-1"', 12.5),
+    ],
+)
 def test_quantities_convert_to_the_documented_unit(tmp_path, text, value):
     path = tmp_path / "s.toml"
     path.write_text(f"[flight]\n{text}\n")
@@ -41,9 +48,15 @@ def test_quantities_convert_to_the_documented_unit(tmp_path, text, value):
 def test_compound_units():
     assert parse_unit("kg/m^3") == ((1, -3, 0), 1.0)
     assert parse_unit("N*m^2")[0] == (1, 3, -2)
-    assert Scenario.from_dict({"flight": {"air_density": "1.225 kg/m^3", "mass": "1250 g"}}).flight.mass == 1.25
-    assert Scenario.from_dict({"structure": {"bending_stiffness": "17e6 N*mm^2"}}).structure.bending_stiffness \
-        == pytest.approx(17.0)
+    assert (
+        Scenario.from_dict(
+            {"flight": {"air_density": "1.225 kg/m^3", "mass": "1250 g"}}
+        ).flight.mass
+        == 1.25
+    )
+    assert Scenario.from_dict(
+        {"structure": {"bending_stiffness": "17e6 N*mm^2"}}
+    ).structure.bending_stiffness == pytest.approx(17.0)
 
 
 BAD = [
@@ -61,7 +74,10 @@ BAD = [
     ({"flight": {"mass": True}}, "flight.mass"),
     ({"flight": {"mass": [1.25]}}, "flight.mass"),
     ({"flight": {"air_density": "1.225 kg/m^2"}}, "flight.air_density"),
-    ({"flight": {"steps": [{"time": 30.0, "airspeed": 13.0}, {"time": 20.0, "airspeed": 11.0}]}}, "flight.steps[1].time"),
+    (
+        {"flight": {"steps": [{"time": 30.0, "airspeed": 13.0}, {"time": 20.0, "airspeed": 11.0}]}},
+        "flight.steps[1].time",
+    ),
     ({"flight": {"steps": [{"time": 30.0, "airspeed": "13 s"}]}}, "flight.steps[0].airspeed"),
     ({"flight": {"steps": [{"time": 30.0, "speed": 13.0}]}}, "flight.steps[0].speed"),
     ({"flight": {"steps": [{"time": 500.0, "airspeed": 13.0}]}}, "flight.steps[0].time"),
@@ -101,7 +117,9 @@ def test_python_api_validates_the_same_way():
     with pytest.raises(ScenarioError, match="'flight.airspeed'.*not a unit of m/s"):
         FlightConfig(airspeed="12 kg")
     assert FlightConfig(mass="1300 g").mass == pytest.approx(1.3)
-    changed = Scenario().with_changes(simulation={"duration": "10 s"}, wing={"initial_span": 0.9}, flight={"steps": []})
+    changed = Scenario().with_changes(
+        simulation={"duration": "10 s"}, wing={"initial_span": 0.9}, flight={"steps": []}
+    )
     assert changed.simulation.duration == 10.0 and changed.wing.initial_span == 0.9
     with pytest.raises(ScenarioError, match="'simulation.durration'"):
         Scenario().with_changes(simulation={"durration": 10.0})
@@ -122,8 +140,11 @@ def test_to_toml_round_trips_constant_airspeed():
 
 
 def test_to_toml_round_trips():
-    s = Scenario().with_changes(flight={"steps": [{"time": 5.0, "airspeed": 12.5}]}, wing={"initial_span": 0.85},
-                                simulation={"duration": 20.0})
+    s = Scenario().with_changes(
+        flight={"steps": [{"time": 5.0, "airspeed": 12.5}]},
+        wing={"initial_span": 0.85},
+        simulation={"duration": 20.0},
+    )
     assert Scenario.from_dict(tomllib.loads(s.to_toml())) == s
 
 

@@ -3,7 +3,6 @@ airspeed (see docs/physics.md, "Validation")."""
 
 import numpy as np
 import pytest
-
 from aerolang.sim.loads import ElasticShape
 from aerolang.sim.mesh import LatticeSettings
 from aerolang.sim.planform import Planform
@@ -15,7 +14,7 @@ WING = Planform(0.8)
 
 
 def run(model: FreeWakeUVLM, dt: float, duration: float, V_=V, alpha=ALPHA):
-    return [model.step(dt, V_, alpha, RHO) for _ in range(int(round(duration / dt)))]
+    return [model.step(dt, V_, alpha, RHO) for _ in range(round(duration / dt))]
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +29,9 @@ def test_long_time_limit_matches_the_steady_lattice(impulsive_start):
     final = history[-1]
     assert final.CL == pytest.approx(steady.CL, rel=0.02)
     assert final.CDi == pytest.approx(steady.CDi, rel=0.02)
-    assert np.allclose(final.lift_per_span, steady.lift_per_span, rtol=0.03, atol=0.01 * steady.lift_per_span[0])
+    assert np.allclose(
+        final.lift_per_span, steady.lift_per_span, rtol=0.03, atol=0.01 * steady.lift_per_span[0]
+    )
 
 
 def test_impulsive_start_rises_monotonically_toward_the_steady_lift(impulsive_start):
@@ -51,7 +52,7 @@ def test_impulsive_start_rises_monotonically_toward_the_steady_lift(impulsive_st
 def test_results_converge_as_the_time_step_shrinks():
     lift_at = {}
     for dt in (0.04, 0.02, 0.01):
-        model = FreeWakeUVLM(WING, 0.18, wake=WakeSettings(max_rows=int(round(0.6 / dt))))
+        model = FreeWakeUVLM(WING, 0.18, wake=WakeSettings(max_rows=round(0.6 / dt)))
         lift_at[dt] = run(model, dt, 0.24)[-1].CL
     coarse, medium = abs(lift_at[0.04] - lift_at[0.01]), abs(lift_at[0.02] - lift_at[0.01])
     assert medium < 0.6 * coarse
@@ -74,7 +75,11 @@ def test_airspeed_step_gives_a_lagged_lift_response():
 
 def test_half_wing_with_image_equals_the_full_wing():
     half = run(FreeWakeUVLM(WING, 0.18, wake=WakeSettings(max_rows=10)), 0.02, 0.2)[-1]
-    full = run(FreeWakeUVLM(WING, 0.18, LatticeSettings(symmetric=False), WakeSettings(max_rows=10)), 0.02, 0.2)[-1]
+    full = run(
+        FreeWakeUVLM(WING, 0.18, LatticeSettings(symmetric=False), WakeSettings(max_rows=10)),
+        0.02,
+        0.2,
+    )[-1]
     assert half.CL == pytest.approx(full.CL, rel=1e-8)
     assert np.allclose(half.lift_per_span, full.lift_per_span, rtol=1e-7)
 
@@ -101,7 +106,10 @@ def test_trials_hold_the_wake_and_one_is_committed():
         model.trim_step(0.02, V, RHO, 12.3)
     rows, time = model.wake_rows, model.time
     y = np.linspace(0.0, 0.4, 9)
-    flat, twisted = ElasticShape(y, np.zeros(9), np.zeros(9)), ElasticShape(y, np.zeros(9), np.radians(2.0) * y / 0.4)
+    flat, twisted = (
+        ElasticShape(y, np.zeros(9), np.zeros(9)),
+        ElasticShape(y, np.zeros(9), np.radians(2.0) * y / 0.4),
+    )
     first = model.trim_trial(0.02, V, RHO, 12.3, flat)
     other = model.trim_trial(0.02, V, RHO, 12.3, twisted)
     assert (model.wake_rows, model.time) == (rows, time)
@@ -122,11 +130,15 @@ def test_reset_restarts_from_an_impulsive_start_and_elastic_twist_raises_lift():
     assert model.wake_rows == 0
     assert model.step(0.02, V, ALPHA, RHO).CL == pytest.approx(first.CL, rel=1e-12)
     model.reset()
-    twisted = model.step(0.02, V, ALPHA, RHO, ElasticShape([0.0, 0.4], [0.0, 0.0], [0.0, np.radians(2.0)]))
+    twisted = model.step(
+        0.02, V, ALPHA, RHO, ElasticShape([0.0, 0.4], [0.0, 0.0], [0.0, np.radians(2.0)])
+    )
     assert twisted.CL > first.CL
 
 
-@pytest.mark.parametrize("kwargs, name", [({"max_rows": 0}, "wake.max_rows"), ({"core_radius": 0.0}, "wake.core_radius")])
+@pytest.mark.parametrize(
+    "kwargs, name", [({"max_rows": 0}, "wake.max_rows"), ({"core_radius": 0.0}, "wake.core_radius")]
+)
 def test_bad_wake_settings_are_rejected(kwargs, name):
     with pytest.raises(ValueError, match=name):
         WakeSettings(**kwargs)
@@ -142,7 +154,9 @@ def test_linearised_elastic_geometry_matches_the_exact_one_in_the_free_wake():
     shape = ElasticShape(y, 0.02 * (y / 0.4) ** 2, np.radians(1.5) * y / 0.4)
     results = []
     for geometry in ("exact", "linearised"):
-        model = FreeWakeUVLM(WING, 0.18, LatticeSettings(elastic_geometry=geometry), WakeSettings(max_rows=20))
+        model = FreeWakeUVLM(
+            WING, 0.18, LatticeSettings(elastic_geometry=geometry), WakeSettings(max_rows=20)
+        )
         for _ in range(30):
             loads = model.step(0.02, V, ALPHA, RHO, shape)
         results.append(loads)

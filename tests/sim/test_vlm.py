@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-
 from aerolang.sim.camber import moment_coefficient_quarter_chord, zero_lift_angle
 from aerolang.sim.loads import ElasticShape
 from aerolang.sim.mesh import LatticeSettings
@@ -28,7 +27,9 @@ def slope(solver: SteadyVLM) -> float:
     return (solver.solve(V, ONE_DEG, RHO).CL - solver.solve(V, 0.0, RHO).CL) / np.sin(ONE_DEG)
 
 
-@pytest.mark.parametrize("aspect_ratio, tolerance", [(10.0, 0.05), (20.0, 0.025), (50.0, 0.01), (1000.0, 0.001)])
+@pytest.mark.parametrize(
+    "aspect_ratio, tolerance", [(10.0, 0.05), (20.0, 0.025), (50.0, 0.01), (1000.0, 0.001)]
+)
 def test_rectangular_lift_slope_approaches_lifting_line_theory(aspect_ratio, tolerance):
     # Lifting-line theory is the large-aspect-ratio limit of lifting-surface theory; the lattice
     # lies below it by an amount that vanishes as the aspect ratio grows (the tips, about one chord
@@ -42,20 +43,26 @@ def test_rectangular_lift_slope_approaches_lifting_line_theory(aspect_ratio, tol
 
 def test_elliptic_wing_has_span_efficiency_one_and_constant_section_lift():
     wing = Planform(span=1.0, root_chord=0.2, kind="elliptic", elastic_axis=0.25)
-    loads = SteadyVLM(wing, 0.0, LatticeSettings(n_span=40, n_chord=4)).solve(V, np.radians(4.0), RHO)
+    loads = SteadyVLM(wing, 0.0, LatticeSettings(n_span=40, n_chord=4)).solve(
+        V, np.radians(4.0), RHO
+    )
     efficiency = loads.CL**2 / (np.pi * wing.aspect_ratio * loads.CDi)
     assert efficiency == pytest.approx(1.0, abs=0.005)
     # Lifting-line theory: constant section lift and induced angle CL / (pi AR). The lifting
     # surface departs from it within about a chord of the tips, so compare the inboard half-span.
     inboard = loads.y < 0.25
     assert np.allclose(loads.cl_local[inboard], loads.CL, rtol=0.02)
-    assert np.allclose(loads.alpha_induced[inboard], loads.CL / (np.pi * wing.aspect_ratio), rtol=0.04)
+    assert np.allclose(
+        loads.alpha_induced[inboard], loads.CL / (np.pi * wing.aspect_ratio), rtol=0.04
+    )
 
 
 def test_circular_wing_lift_slope_matches_the_exact_lifting_surface_value():
     # Kinner (1937), confirmed by Jordan (1973): the flat circular wing has CL_alpha = 1.790 per rad.
     wing = Planform(span=1.0, root_chord=1.0, kind="elliptic", elastic_axis=0.5)
-    assert slope(SteadyVLM(wing, 0.0, LatticeSettings(n_span=40, n_chord=8))) == pytest.approx(1.790, rel=0.003)
+    assert slope(SteadyVLM(wing, 0.0, LatticeSettings(n_span=40, n_chord=8))) == pytest.approx(
+        1.790, rel=0.003
+    )
 
 
 def test_elliptic_lift_slope_is_close_to_helmbold():
@@ -70,15 +77,21 @@ def test_elliptic_lift_slope_is_close_to_helmbold():
 
 def test_case_study_wing_converges_when_the_mesh_doubles():
     wing = Planform(0.8)
-    coarse = SteadyVLM(wing, 0.18, LatticeSettings(n_span=20, n_chord=4)).solve(V, np.radians(6.0), RHO)
-    fine = SteadyVLM(wing, 0.18, LatticeSettings(n_span=40, n_chord=8)).solve(V, np.radians(6.0), RHO)
+    coarse = SteadyVLM(wing, 0.18, LatticeSettings(n_span=20, n_chord=4)).solve(
+        V, np.radians(6.0), RHO
+    )
+    fine = SteadyVLM(wing, 0.18, LatticeSettings(n_span=40, n_chord=8)).solve(
+        V, np.radians(6.0), RHO
+    )
     assert coarse.CL == pytest.approx(fine.CL, rel=0.005)
     assert coarse.CDi == pytest.approx(fine.CDi, rel=0.01)
 
 
 def test_half_wing_with_image_equals_the_full_wing_and_the_full_wing_is_symmetric():
     wing = Planform(0.9)
-    half = SteadyVLM(wing, 0.2, LatticeSettings(n_span=20, n_chord=4)).solve(V, np.radians(5.0), RHO)
+    half = SteadyVLM(wing, 0.2, LatticeSettings(n_span=20, n_chord=4)).solve(
+        V, np.radians(5.0), RHO
+    )
     full_solver = SteadyVLM(wing, 0.2, LatticeSettings(n_span=20, n_chord=4, symmetric=False))
     full = full_solver.solve(V, np.radians(5.0), RHO)
     assert half.CL == pytest.approx(full.CL, rel=1e-10)
@@ -88,15 +101,21 @@ def test_half_wing_with_image_equals_the_full_wing_and_the_full_wing_is_symmetri
     assert np.allclose(gamma, gamma[:, ::-1], rtol=1e-10)
 
 
-@pytest.mark.parametrize("wing, tolerance", [
-    (Planform(1.0, root_chord=0.2, taper=1.0, elastic_axis=0.25), 0.006),
-    (Planform(0.8), 0.012),
-])
+@pytest.mark.parametrize(
+    "wing, tolerance",
+    [
+        (Planform(1.0, root_chord=0.2, taper=1.0, elastic_axis=0.25), 0.006),
+        (Planform(0.8), 0.012),
+    ],
+)
 def test_trefftz_and_near_field_induced_drag_agree(wing, tolerance):
-    loads = SteadyVLM(wing, 0.18, LatticeSettings(n_span=20, n_chord=4)).solve(V, np.radians(5.0), RHO)
+    loads = SteadyVLM(wing, 0.18, LatticeSettings(n_span=20, n_chord=4)).solve(
+        V, np.radians(5.0), RHO
+    )
     assert loads.CDi_near_field == pytest.approx(loads.CDi, rel=tolerance)
-    assert np.sum(loads.lift_per_span * loads.alpha_induced * loads.strip_width) * 2 == pytest.approx(
-        loads.induced_drag, rel=1e-12)
+    assert np.sum(
+        loads.lift_per_span * loads.alpha_induced * loads.strip_width
+    ) * 2 == pytest.approx(loads.induced_drag, rel=1e-12)
 
 
 def test_trim_finds_the_angle_of_attack_for_the_required_lift():
@@ -122,8 +141,10 @@ def test_two_dimensional_limit_recovers_thin_aerofoil_camber_and_moment():
     assert loads.cl_local[root] / (2 * np.pi) == pytest.approx(-zero_lift_angle(0.18), rel=0.02)
     q_c = 0.5 * RHO * V * V * wing.root_chord
     # about the elastic axis: quarter-chord moment plus lift times the arm (0.35 - 0.25) c
-    expected = (moment_coefficient_quarter_chord(0.18) * q_c * wing.root_chord
-                + loads.lift_per_span[root] * 0.10 * wing.root_chord)
+    expected = (
+        moment_coefficient_quarter_chord(0.18) * q_c * wing.root_chord
+        + loads.lift_per_span[root] * 0.10 * wing.root_chord
+    )
     assert loads.moment_per_span[root] == pytest.approx(expected, rel=0.02)
 
 
@@ -152,9 +173,14 @@ def test_tip_washout_from_bending_free_twist_lowers_lift_at_the_tip():
     assert loss[loss.size // 2] > 1.5 * loss[0]
 
 
-@pytest.mark.parametrize("V_, alpha, rho, name", [
-    (0.0, 0.0, RHO, "airspeed V"), (V, 1.0, RHO, "angle of attack"), (V, 0.0, -1.0, "air density"),
-])
+@pytest.mark.parametrize(
+    "V_, alpha, rho, name",
+    [
+        (0.0, 0.0, RHO, "airspeed V"),
+        (V, 1.0, RHO, "angle of attack"),
+        (V, 0.0, -1.0, "air density"),
+    ],
+)
 def test_bad_flow_conditions_are_rejected(V_, alpha, rho, name):
     with pytest.raises(ValueError, match=name):
         SteadyVLM(Planform(0.8), 0.18).solve(V_, alpha, rho)
@@ -163,14 +189,20 @@ def test_bad_flow_conditions_are_rejected(V_, alpha, rho, name):
 def test_linearised_elastic_geometry_matches_the_exact_lattice_for_small_deflections():
     # Tip deflection 5 % of the semi-span and 2 deg of tip twist, beyond the case study's range.
     y = np.linspace(0.0, 0.4, 21)
-    shape = ElasticShape(y, 0.02 * (y / 0.4) ** 2 * (3 - y / 0.4), np.radians(2.0) * y / 0.4 * (2 - y / 0.4))
+    shape = ElasticShape(
+        y, 0.02 * (y / 0.4) ** 2 * (3 - y / 0.4), np.radians(2.0) * y / 0.4 * (2 - y / 0.4)
+    )
     wing = Planform(0.8)
     exact = SteadyVLM(wing, 0.18).trim(V, RHO, 12.3, shape)
-    linear = SteadyVLM(wing, 0.18, LatticeSettings(elastic_geometry="linearised")).trim(V, RHO, 12.3, shape)
+    linear = SteadyVLM(wing, 0.18, LatticeSettings(elastic_geometry="linearised")).trim(
+        V, RHO, 12.3, shape
+    )
     assert np.degrees(linear.alpha) == pytest.approx(np.degrees(exact.alpha), abs=0.1)
     scale = np.max(exact.lift_per_span)
     assert np.allclose(linear.lift_per_span, exact.lift_per_span, atol=1e-3 * scale)
-    assert np.allclose(linear.moment_per_span, exact.moment_per_span, atol=1e-3 * scale * wing.root_chord)
+    assert np.allclose(
+        linear.moment_per_span, exact.moment_per_span, atol=1e-3 * scale * wing.root_chord
+    )
     assert linear.CDi == pytest.approx(exact.CDi, rel=0.01)
 
 
@@ -185,14 +217,25 @@ def test_compiled_kernels_match_the_numpy_reference(mirror):
     from aerolang.sim import aero_ckernel, biot_savart
 
     rng = np.random.default_rng(7)
-    points, rings, gamma = rng.normal(size=(30, 3)), rng.normal(size=(4, 6, 3)), rng.normal(size=(3, 5))
+    points, rings, gamma = (
+        rng.normal(size=(30, 3)),
+        rng.normal(size=(4, 6, 3)),
+        rng.normal(size=(3, 5)),
+    )
     steady = np.array([1.0, 0.0, 0.0])
     for steady_direction in (None, steady):
-        assert np.allclose(aero_ckernel.ring_lattice_velocity(points, rings, 0.01, mirror, steady_direction),
-                           biot_savart.ring_lattice_velocity(points, rings, 0.01, mirror, steady_direction),
-                           rtol=1e-12, atol=1e-12)
-    assert np.allclose(aero_ckernel.ring_field(points, rings, gamma, 0.01, mirror),
-                       biot_savart.ring_field(points, rings, gamma, 0.01, mirror), rtol=1e-12, atol=1e-12)
+        assert np.allclose(
+            aero_ckernel.ring_lattice_velocity(points, rings, 0.01, mirror, steady_direction),
+            biot_savart.ring_lattice_velocity(points, rings, 0.01, mirror, steady_direction),
+            rtol=1e-12,
+            atol=1e-12,
+        )
+    assert np.allclose(
+        aero_ckernel.ring_field(points, rings, gamma, 0.01, mirror),
+        biot_savart.ring_field(points, rings, gamma, 0.01, mirror),
+        rtol=1e-12,
+        atol=1e-12,
+    )
 
 
 def test_panel_normals_lose_camber_lift_on_coarse_chordwise_meshes():
@@ -220,6 +263,8 @@ def test_dense_lu_solves_with_pivoting_and_reports_a_singular_matrix():
     rhs = rng.normal(size=(40, 2))
     factors = lu_factor(matrix)
     assert np.allclose(lu_solve(factors, rhs), np.linalg.solve(matrix, rhs), rtol=1e-10, atol=1e-12)
-    assert np.allclose(lu_solve(factors, rhs[:, 0]), np.linalg.solve(matrix, rhs[:, 0]), rtol=1e-10, atol=1e-12)
+    assert np.allclose(
+        lu_solve(factors, rhs[:, 0]), np.linalg.solve(matrix, rhs[:, 0]), rtol=1e-10, atol=1e-12
+    )
     with pytest.raises(ArithmeticError, match="singular"):
         lu_factor(np.zeros((3, 3)))

@@ -19,13 +19,29 @@ GOLDEN = Path(__file__).resolve().parent / "golden"
 EXAMPLES = sorted((ROOT / "examples").glob("*.aero"))
 C_PROGRAMS = sorted((ROOT / "tests" / "programs" / "c").glob("*.aero"))
 # the Python backend's behaviour programs, except those using LIST (E0400 in C)
-PY_PROGRAMS = sorted(p for p in (ROOT / "tests" / "programs" / "py").glob("*.aero") if "LIST<" not in p.read_text())
+PY_PROGRAMS = sorted(
+    p for p in (ROOT / "tests" / "programs" / "py").glob("*.aero") if "LIST<" not in p.read_text()
+)
 ALL_PROGRAMS = EXAMPLES + C_PROGRAMS + PY_PROGRAMS
 # faults.aero indexes out of range on purpose (test_c_loader.py checks both backends there)
 B2B_PROGRAMS = [p for p in ALL_PROGRAMS if p.name != "faults.aero"]
 
-STRICT = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Wconversion", "-Wdouble-promotion", "-Wshadow",
-          "-Wcast-qual", "-Wmissing-prototypes", "-Wstrict-prototypes", "-Wundef", "-Werror", "-ffp-contract=off")
+STRICT = (
+    "-std=c99",
+    "-O2",
+    "-Wall",
+    "-Wextra",
+    "-Wpedantic",
+    "-Wconversion",
+    "-Wdouble-promotion",
+    "-Wshadow",
+    "-Wcast-qual",
+    "-Wmissing-prototypes",
+    "-Wstrict-prototypes",
+    "-Wundef",
+    "-Werror",
+    "-ffp-contract=off",
+)
 ARCH = {"host": ()} | {cpu: t.arch_flags for cpu, t in cortexm.TARGETS.items()}
 HARNESS_STEPS = 10_000
 _unique = itertools.count()
@@ -48,7 +64,9 @@ def generate(path: Path, out_dir: Path) -> list[Path]:
     return emit.emit_module(compile_c(path), out_dir)
 
 
-def gcc(compiler: str, arch: str, args: list, cwd: Path | None = None) -> subprocess.CompletedProcess:
+def gcc(
+    compiler: str, arch: str, args: list, cwd: Path | None = None
+) -> subprocess.CompletedProcess:
     cmd = [compiler, *ARCH[arch], *args]
     return subprocess.run(cmd, capture_output=True, text=True, cwd=cwd)
 
@@ -81,7 +99,9 @@ def python_object(loaded, module: nodes.Module, subject: harness.Subject):
     return getattr(loaded, py.module_scope[subject.component])(**params)
 
 
-def harness_sources(path: Path, work: Path, steps: int = HARNESS_STEPS) -> tuple[list[Path], list[harness.Subject]]:
+def harness_sources(
+    path: Path, work: Path, steps: int = HARNESS_STEPS
+) -> tuple[list[Path], list[harness.Subject]]:
     """Generated files plus the harness main for `path`: (C sources, subjects)."""
     module = compile_c(path)
     generate(path, work)
@@ -97,8 +117,20 @@ def run_host_harness(sources: list[Path], work: Path) -> str:
     shim.write_text(harness.HOST_SEMIHOST)
     exe = work / "harness_host"
     flags = [f for f in STRICT if f not in ("-Wmissing-prototypes",)]
-    done = gcc("gcc", "host", [*flags, f"-I{work}", f"-I{cortexm.ARM_DIR}", *map(str, sources), str(shim),
-                               "-lm", "-o", str(exe)])
+    done = gcc(
+        "gcc",
+        "host",
+        [
+            *flags,
+            f"-I{work}",
+            f"-I{cortexm.ARM_DIR}",
+            *map(str, sources),
+            str(shim),
+            "-lm",
+            "-o",
+            str(exe),
+        ],
+    )
     assert done.returncode == 0, done.stderr
     run = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr

@@ -6,7 +6,14 @@ import shutil
 
 import pytest
 
-TOOLS = ("gcc", "arm-none-eabi-gcc", "arm-none-eabi-nm", "arm-none-eabi-size", "qemu-system-arm", "cppcheck")
+TOOLS = (
+    "gcc",
+    "arm-none-eabi-gcc",
+    "arm-none-eabi-nm",
+    "arm-none-eabi-size",
+    "qemu-system-arm",
+    "cppcheck",
+)
 
 
 @pytest.fixture(scope="session")

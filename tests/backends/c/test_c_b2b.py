@@ -26,7 +26,9 @@ def _python_lines(loaded, path, chosen) -> list[str]:
     module = compile_c(path)
     lines = []
     for subject in chosen:
-        lines += harness.run_python(python_object(loaded, module, subject), subject, HARNESS_STEPS) + ["end"]
+        lines += harness.run_python(
+            python_object(loaded, module, subject), subject, HARNESS_STEPS
+        ) + ["end"]
     return lines
 
 
@@ -79,5 +81,9 @@ def test_harness_matches_python_exact(path, target, workspace, toolchain):
     expected = reference(path, workspace)
     sources, chosen = _sources[path]
     work = sources[0].parent
-    text = run_host_harness(sources, work) if target == "host" else run_cortexm_harness(sources, work, target)
+    text = (
+        run_host_harness(sources, work)
+        if target == "host"
+        else run_cortexm_harness(sources, work, target)
+    )
     assert _canonical(text, chosen) == expected

@@ -7,7 +7,17 @@ import subprocess
 import pytest
 from c_support import ALL_PROGRAMS, ARCH, STRICT, compile_c, gcc, generate, program_id
 
-HEAP = {"malloc", "calloc", "realloc", "free", "_sbrk", "_malloc_r", "_free_r", "_realloc_r", "_calloc_r"}
+HEAP = {
+    "malloc",
+    "calloc",
+    "realloc",
+    "free",
+    "_sbrk",
+    "_malloc_r",
+    "_free_r",
+    "_realloc_r",
+    "_calloc_r",
+}
 
 
 @pytest.mark.parametrize("arch", list(ARCH))
@@ -32,6 +42,12 @@ def test_version_guard_rejects_another_runtime(tmp_path, toolchain):
     path = ALL_PROGRAMS[0]
     generate(path, tmp_path)
     types = tmp_path / "aero_types.h"
-    types.write_text(types.read_text().replace("#define AERO_RUNTIME_VERSION 100L", "#define AERO_RUNTIME_VERSION 200L"))
-    done = gcc("gcc", "host", [*STRICT, "-c", f"{compile_c(path).name}.c", "-o", "x.o"], cwd=tmp_path)
+    types.write_text(
+        types.read_text().replace(
+            "#define AERO_RUNTIME_VERSION 100L", "#define AERO_RUNTIME_VERSION 200L"
+        )
+    )
+    done = gcc(
+        "gcc", "host", [*STRICT, "-c", f"{compile_c(path).name}.c", "-o", "x.o"], cwd=tmp_path
+    )
     assert done.returncode != 0 and "#error" in done.stderr

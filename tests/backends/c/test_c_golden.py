@@ -16,6 +16,11 @@ def test_generated_c_matches_golden(path, golden):
 def test_emit_writes_the_runtime_next_to_the_generated_files(tmp_path):
     written = emit.emit_module(compile_c(ALL_PROGRAMS[0]), tmp_path)
     assert sorted(p.name for p in written) == sorted(
-        [f"{compile_c(ALL_PROGRAMS[0]).name}.h", f"{compile_c(ALL_PROGRAMS[0]).name}.c", *emit.RUNTIME_FILES])
+        [
+            f"{compile_c(ALL_PROGRAMS[0]).name}.h",
+            f"{compile_c(ALL_PROGRAMS[0]).name}.c",
+            *emit.RUNTIME_FILES,
+        ]
+    )
     for name in emit.RUNTIME_FILES:
         assert (tmp_path / name).read_bytes() == (emit.runtime_dir() / name).read_bytes()

@@ -23,8 +23,10 @@ def test_misra_check_really_runs(tmp_path, toolchain):
     path = ALL_PROGRAMS[0]
     generate(path, tmp_path / "gen")
     source = tmp_path / "gen" / f"{compile_c(path).name}.c"
-    source.write_text(source.read_text() + "\nint32_t planted(int32_t x);\n"
-                      "int32_t planted(int32_t x) { if (x) { return 1; } return 0; }\n")
+    source.write_text(
+        source.read_text() + "\nint32_t planted(int32_t x);\n"
+        "int32_t planted(int32_t x) { if (x) { return 1; } return 0; }\n"
+    )
     found = {f.check for f in misra.check([source], [tmp_path / "gen"], tmp_path / "work")}
     assert {"misra-c2012-14.4", "misra-c2012-15.5"} <= found
 

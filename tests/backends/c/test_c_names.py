@@ -39,11 +39,19 @@ END
 def test_awkward_names_compile_strict(tmp_path, toolchain):
     module = _module(AWKWARD)
     header, source = emit.generate(module)
-    assert "float32_t double_;" in header and "float32_t NAN_;" in header and "int32_t int32_t_;" in header
+    assert (
+        "float32_t double_;" in header
+        and "float32_t NAN_;" in header
+        and "int32_t int32_t_;" in header
+    )
     assert "int32_t user_aero_tick;" in header and "float32_t t1;" in header
     assert "float32_t names_C_step_(" in header  # names_C_step is the section-9 step function
     assert "void names_C_step_init(" in header
-    assert "float32_t sqrt_ =" in source and "float32_t self_ =" in source and "float32_t t2_ =" in source
+    assert (
+        "float32_t sqrt_ =" in source
+        and "float32_t self_ =" in source
+        and "float32_t t2_ =" in source
+    )
     assert "float32_t user_hidden =" in source
     emit.emit_module(module, tmp_path)
     done = gcc("gcc", "host", [*STRICT, "-c", "names.c", "-o", "names.o"], cwd=tmp_path)
@@ -51,12 +59,16 @@ def test_awkward_names_compile_strict(tmp_path, toolchain):
 
 
 def test_colliding_section9_names_are_an_error():
-    module = _module("MODULE m\nCOMPONENT B_step\n  LOOP run PERIOD 1[ms]\n  END\nEND\n"
-                     "COMPONENT B\n  LOOP init PERIOD 1[ms]\n  END\nEND\n")
+    module = _module(
+        "MODULE m\nCOMPONENT B_step\n  LOOP run PERIOD 1[ms]\n  END\nEND\n"
+        "COMPONENT B\n  LOOP init PERIOD 1[ms]\n  END\nEND\n"
+    )
     with pytest.raises(symbols.CNameError, match="m_B_step_init"):
         symbols.build(module)
 
 
 def test_runtime_prefix_is_reserved_for_modules():
     with pytest.raises(symbols.CNameError, match="aero_"):
-        symbols.build(_module("MODULE aero_math\nCOMPONENT C\n  LOOP run PERIOD 1[ms]\n  END\nEND\n"))
+        symbols.build(
+            _module("MODULE aero_math\nCOMPONENT C\n  LOOP run PERIOD 1[ms]\n  END\nEND\n")
+        )

@@ -10,7 +10,11 @@ def test_report_covers_every_entry_point(toolchain):
     module = compile_c(ROOT / "tests" / "programs" / "c" / "structure.aero")
     figures = report.build_report(module, "cortex-m3", "-O2")
     names = {f.name for f in figures.functions}
-    assert {"structure_Machine_step", "structure_Machine_step_control", "structure_Filter_bump"} <= names
+    assert {
+        "structure_Machine_step",
+        "structure_Machine_step_control",
+        "structure_Filter_bump",
+    } <= names
     assert {"structure_Machine_step", "structure_init"} <= set(figures.entry_points)
     for f in figures.functions:
         assert f.code_bytes > 0 and f.worst_stack >= f.frame_bytes

@@ -35,8 +35,12 @@ def rt(tmp_path_factory):
     work = tmp_path_factory.mktemp("aero_rt")
     ffi = cffi.FFI()
     ffi.cdef(FUNCTIONS)
-    ffi.set_source("_aero_rt_test", '#include "aero_rt.h"', include_dirs=[str(emit.runtime_dir())],
-                   extra_compile_args=["-std=c99", "-O2", "-ffp-contract=off", "-fno-wrapv"])
+    ffi.set_source(
+        "_aero_rt_test",
+        '#include "aero_rt.h"',
+        include_dirs=[str(emit.runtime_dir())],
+        extra_compile_args=["-std=c99", "-O2", "-ffp-contract=off", "-fno-wrapv"],
+    )
     path = ffi.compile(tmpdir=str(work))
     import importlib.util
 
@@ -64,7 +68,12 @@ def test_i32_arithmetic(rt, a, b):
 
 
 @settings(max_examples=300, deadline=None)
-@given(x=F64 | st.sampled_from([2147483647.0, 2147483647.5, 2147483648.0, -2147483648.0, -2147483649.0, -0.0]))
+@given(
+    x=F64
+    | st.sampled_from(
+        [2147483647.0, 2147483647.5, 2147483648.0, -2147483648.0, -2147483649.0, -0.0]
+    )
+)
 def test_saturating_conversion(rt, x):
     assert rt.aero_i32_from_f64(x) == semantics.i32_from_float(x)
 

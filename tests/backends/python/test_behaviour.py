@@ -12,13 +12,16 @@ I32_MIN, I32_MAX = -(2**31), 2**31 - 1
 
 # --- PI loops -----------------------------------------------------------------------------------
 
+
 def test_pitch_pi_loop_against_hand_computed_values(build):
     pitch = build("pitch")
     loop = pitch.pitch_loop
     assert (loop.KP, loop.KI, loop.RATE_MAX) == (2.5, 0.5, 1.0)  # INSTANCE override and defaults
     loop.pitch_ref, loop.pitch = 0.1, 0.0
     expected = [  # integral += 0.1 rad * 0.01 s; rate = 2.5 * 0.1 + 0.5 * integral
-        (0.001, 0.2505), (0.002, 0.251), (0.003, 0.2515),
+        (0.001, 0.2505),
+        (0.002, 0.251),
+        (0.003, 0.2515),
     ]
     for integral, rate in expected:
         loop.step()
@@ -44,7 +47,9 @@ def test_pitch_constructor_takes_params_by_keyword_only(build):
         pitch.PitchPI(2.5)
     with pytest.raises(TypeError, match="KD"):
         pitch.PitchPI(KD=1.0)
-    with pytest.raises(AttributeError):  # __slots__: a misspelt INPUT is an error, not a new attribute
+    with pytest.raises(
+        AttributeError
+    ):  # __slots__: a misspelt INPUT is an error, not a new attribute
         controller.pich = 0.1
 
 
@@ -63,6 +68,7 @@ def test_multirate_attitude_loop(build):
 
 
 # --- rate groups --------------------------------------------------------------------------------
+
 
 def test_rate_groups_10_20_50_ms_over_many_ticks(build):
     sched = build("rates").Scheduler()
@@ -89,15 +95,22 @@ def test_loops_can_be_stepped_one_by_one_and_a_component_without_loops_steps_idl
 
 # --- conversions --------------------------------------------------------------------------------
 
+
 def test_conversions_between_scaled_units(build):
     conv = build("unit_conversions").Converter()
     conv.altitude, conv.airspeed, conv.heading = 1000.0, 100.0, 180.0
     conv.shaft, conv.kick, conv.pressure, conv.altitude32 = 60.0, 1.0, 1.0, 1000.0
     conv.step()
     exact = {
-        "altitude_m": 304.8, "airspeed_ms": 100 * 1852 / 3600, "heading_rad": math.pi,
-        "shaft_rad_s": 2 * math.pi, "kick_ns": 4.4482216152605, "pressure_pa": 6894.757293168361,
-        "pressure_kpa": 6.894757293168361, "altitude32_m": 304.8, "same_unit": 1000.0,
+        "altitude_m": 304.8,
+        "airspeed_ms": 100 * 1852 / 3600,
+        "heading_rad": math.pi,
+        "shaft_rad_s": 2 * math.pi,
+        "kick_ns": 4.4482216152605,
+        "pressure_pa": 6894.757293168361,
+        "pressure_kpa": 6.894757293168361,
+        "altitude32_m": 304.8,
+        "same_unit": 1000.0,
     }
     for name, value in exact.items():
         assert getattr(conv, name) == pytest.approx(value, rel=1e-12, abs=0), name
@@ -111,10 +124,21 @@ def test_to_is_one_multiplication_or_none(build):
 
 # --- integers and division ----------------------------------------------------------------------
 
-@pytest.mark.parametrize("a, b, quotient, remainder", [
-    (7, 2, 3, 1), (-7, 2, -4, 1), (7, -2, -4, -1), (-7, -2, 3, -1), (-1, 3, -1, 2), (6, 3, 2, 0),
-    (5, 0, 0, 0), (I32_MIN, -1, I32_MIN, 0), (I32_MIN, 1, I32_MIN, 0),
-])
+
+@pytest.mark.parametrize(
+    "a, b, quotient, remainder",
+    [
+        (7, 2, 3, 1),
+        (-7, 2, -4, 1),
+        (7, -2, -4, -1),
+        (-7, -2, 3, -1),
+        (-1, 3, -1, 2),
+        (6, 3, 2, 0),
+        (5, 0, 0, 0),
+        (I32_MIN, -1, I32_MIN, 0),
+        (I32_MIN, 1, I32_MIN, 0),
+    ],
+)
 def test_floor_division_and_modulo(build, a, b, quotient, remainder):
     arith = build("integers").Arith()
     assert arith.floor_div(a, b) == quotient
@@ -139,10 +163,21 @@ def test_i32_arithmetic_wraps_modulo_2_to_the_32(build):
     assert arith.counter_wraps(I32_MAX - 2, 5) == I32_MIN + 2
 
 
-@pytest.mark.parametrize("x, expected", [
-    (2.7, 2), (-2.7, -2), (-0.5, 0), (1e10, I32_MAX), (-1e10, I32_MIN), (2147483647.5, I32_MAX),
-    (-2147483648.9, I32_MIN), (math.inf, I32_MAX), (-math.inf, I32_MIN), (math.nan, 0),
-])
+@pytest.mark.parametrize(
+    "x, expected",
+    [
+        (2.7, 2),
+        (-2.7, -2),
+        (-0.5, 0),
+        (1e10, I32_MAX),
+        (-1e10, I32_MIN),
+        (2147483647.5, I32_MAX),
+        (-2147483648.9, I32_MIN),
+        (math.inf, I32_MAX),
+        (-math.inf, I32_MIN),
+        (math.nan, 0),
+    ],
+)
 def test_i32_conversion_truncates_saturates_and_maps_nan_to_zero(build, x, expected):
     arith = build("integers").Arith()
     assert arith.to_i32(x) == expected
@@ -162,6 +197,7 @@ def test_float_division_by_zero_is_ieee(build):
 
 
 # --- functions ----------------------------------------------------------------------------------
+
 
 def test_functions_outside_their_domain_give_ieee_values_not_exceptions(build):
     m = build("functions").Math()
@@ -194,20 +230,28 @@ def test_floor_abs_min_max_clamp(build):
 
 # --- pools --------------------------------------------------------------------------------------
 
+
 def test_pool_index_errors_name_the_pool_and_the_source_line(build):
     history = build("pools").History()
     history.put(3, 1.5)
     assert history.at(3) == 1.5 and list(history.buffer) == [0.0, 0.0, 0.0, 1.5]
-    with pytest.raises(PoolIndexError, match=r"pools.aero:16: index 4 is outside POOL "
-                                             r"'History.buffer' \(valid indices 0..3, length 4\)"):
+    with pytest.raises(
+        PoolIndexError,
+        match=r"pools.aero:16: index 4 is outside POOL "
+        r"'History.buffer' \(valid indices 0..3, length 4\)",
+    ):
         history.at(4)
-    with pytest.raises(PoolIndexError, match=r"pools.aero:16: index -1 is outside POOL 'History.buffer'"):
+    with pytest.raises(
+        PoolIndexError, match=r"pools.aero:16: index -1 is outside POOL 'History.buffer'"
+    ):
         history.at(-1)  # never counts from the end
     with pytest.raises(PoolIndexError, match=r"pools.aero:20: index -2 "):
         history.put(-2, 0.0)
     assert list(history.buffer) == [0.0, 0.0, 0.0, 1.5]  # nothing was written
     history.probe = 7
-    with pytest.raises(PoolIndexError, match=r"pools.aero:31: index 7 is outside POOL 'History.buffer'"):
+    with pytest.raises(
+        PoolIndexError, match=r"pools.aero:31: index 7 is outside POOL 'History.buffer'"
+    ):
         history.step()
 
 
@@ -240,6 +284,7 @@ def test_embedded_pool_ring_buffer(build):
 
 # --- names --------------------------------------------------------------------------------------
 
+
 def test_python_keywords_builtins_and_generator_names(build):
     kw = build("keywords")
     obj = kw.lambda_(print_=2)  # COMPONENT lambda, PARAM print
@@ -265,6 +310,7 @@ def test_required_param_is_a_clear_type_error(build):
 
 
 # --- evaluation order ---------------------------------------------------------------------------
+
 
 def test_short_circuit_and_call_order(build):
     flow = build("logic").Flow()
@@ -293,7 +339,9 @@ def test_conditions_that_need_statements_first(build):
     assert flow.square_branch(200.0) == 0 and flow.calls == 0
     assert flow.square_branch(1.5) == 1 and flow.calls == 0  # (0.5)^2 < 1: bump() not called
     assert flow.square_branch(5.0) == 3 and flow.calls == 1 and flow.total == 1.0  # 1 + 10 <= 12.5
-    assert flow.square_branch(5.0) == 3 and flow.total == 2.0  # 2 + 10: total is read after the call
+    assert (
+        flow.square_branch(5.0) == 3 and flow.total == 2.0
+    )  # 2 + 10: total is read after the call
     assert flow.square_branch(5.0) == 2 and flow.total == 3.0  # 3 + 10 > 12.5
     assert flow.square_while(4) == 3 and flow.square_while(1) == 0
     flow.total = 0.0
@@ -307,19 +355,27 @@ def test_a_parent_reads_and_calls_into_a_sub_instance_pool(build):
     reader.step()
     assert reader.seen == 2.25 and list(reader.history.buffer) == [0.0, 0.0, 2.0, 0.0]
     reader.which = 4
-    with pytest.raises(PoolIndexError, match=r"pools.aero:20: index 4 is outside POOL 'History.buffer'"):
+    with pytest.raises(
+        PoolIndexError, match=r"pools.aero:20: index 4 is outside POOL 'History.buffer'"
+    ):
         reader.step()
 
 
 def test_a_comparison_of_comparisons_is_not_a_python_chain(build):
     flow = build("logic").Flow()
     assert flow.same_side(1.0, 2.0) and flow.same_side(-1.0, -2.0) and not flow.same_side(-1.0, 2.0)
-    assert flow.flag_differs(0.5, False) and not flow.flag_differs(0.5, True) and flow.flag_differs(2.0, True)
+    assert (
+        flow.flag_differs(0.5, False)
+        and not flow.flag_differs(0.5, True)
+        and flow.flag_differs(2.0, True)
+    )
 
 
 def test_a_proc_call_whose_result_is_discarded_still_runs(build):
     flow = build("logic").Flow()
-    assert flow.discard_then_branch(1.0) == 5 and flow.total == 3.0  # bump, bump, 2 x positive, bump
+    assert (
+        flow.discard_then_branch(1.0) == 5 and flow.total == 3.0
+    )  # bump, bump, 2 x positive, bump
     assert flow.discard_then_branch(-1.0) == 9 and flow.total == 5.0
 
 

@@ -65,12 +65,22 @@ def test_arithmetic_conversions_and_casts_match_numpy_float32(build):
         with np.errstate(all="ignore"):
             smooth = smooth + gain * (fx - smooth)
             expected = {
-                "total": fx + fy * tenth, "product": fx * fy - gain * fx * fx, "ratio": fx / fy,
-                "feet": fx * to_feet, "narrowed": f(wide) + fx, "counted": f(n) * tenth,
-                "root": np.sqrt(fx * fx + fy * fy), "smooth": smooth,
+                "total": fx + fy * tenth,
+                "product": fx * fy - gain * fx * fx,
+                "ratio": fx / fy,
+                "feet": fx * to_feet,
+                "narrowed": f(wide) + fx,
+                "counted": f(n) * tenth,
+                "root": np.sqrt(fx * fx + fy * fy),
+                "smooth": smooth,
             }
         for name, value in expected.items():
-            assert same_bits(getattr(filt, name), float(value)), (k, name, getattr(filt, name), value)
+            assert same_bits(getattr(filt, name), float(value)), (
+                k,
+                name,
+                getattr(filt, name),
+                value,
+            )
         assert filt.widened == float(smooth) * 0.1  # F64 arithmetic on a widened F32
 
 
@@ -113,8 +123,13 @@ def test_exact_mode_rounds_params_and_inputs_written_by_the_environment(build):
         loop.pich = 0.1
 
 
-C_PROGRAMS = ["examples/pitch.aero", "examples/multirate.aero", "examples/conversions.aero",
-              "examples/morphing_wing.aero", "tests/programs/py/exact32.aero"]
+C_PROGRAMS = [
+    "examples/pitch.aero",
+    "examples/multirate.aero",
+    "examples/conversions.aero",
+    "examples/morphing_wing.aero",
+    "tests/programs/py/exact32.aero",
+]
 
 
 @pytest.mark.skipif(shutil.which("gcc") is None, reason="the C backend's loader needs gcc")
@@ -133,7 +148,9 @@ def test_bit_identical_to_the_c_backend(program, tmp_path):
         names = emitter.names[comp.name]
         py_obj, c_obj = getattr(py, names.class_name)(), getattr(c, names.class_name)()
         inputs = [f for f in comp.fields if f.kind == "INPUT"]
-        watched = [names[f.name] for f in comp.fields if not isinstance(f.type, Int) or f.kind != "INPUT"]
+        watched = [
+            names[f.name] for f in comp.fields if not isinstance(f.type, Int) or f.kind != "INPUT"
+        ]
         for k, sample in enumerate(samples(3)):
             for field, value in zip(inputs, sample * len(inputs)):
                 if isinstance(field.type, Pool):
@@ -166,9 +183,12 @@ def test_morphing_wing_controller_bit_identical_to_c_in_flight(tmp_path):
     modes = set()
     for k in range(600):
         dropout = 200 <= k < 280
-        inputs = {"cl_meas": math.nan if dropout else 0.8 + 0.3 * math.sin(k / 17),
-                  "airspeed": 12.0 + 4.0 * math.cos(k / 40), "span_meas": 0.85 + 0.1 * math.sin(k / 23),
-                  "camber_meas": 0.18}
+        inputs = {
+            "cl_meas": math.nan if dropout else 0.8 + 0.3 * math.sin(k / 17),
+            "airspeed": 12.0 + 4.0 * math.cos(k / 40),
+            "span_meas": 0.85 + 0.1 * math.sin(k / 23),
+            "camber_meas": 0.18,
+        }
         for obj in (py, c):
             for name, value in inputs.items():
                 setattr(obj, name, value)
@@ -191,5 +211,7 @@ def test_proc_methods_called_from_python_round_their_arguments_as_c_does(tmp_pat
     for k, (x, y, _, _) in enumerate(samples(5)):
         a, b, limit = x / 1e5, y / 1e5, 0.1 + k * 1e-3  # mostly not binary32 values
         assert same_bits(py_ctrl.slew(a, b, limit), c_ctrl.slew(a, b, limit)), k
-        assert same_bits(py_filter.update(a, 0.01 + k * 1e-4), c_filter.update(a, 0.01 + k * 1e-4)), k
+        assert same_bits(
+            py_filter.update(a, 0.01 + k * 1e-4), c_filter.update(a, 0.01 + k * 1e-4)
+        ), k
         assert same_bits(py_filter.y, c_filter.y), k

@@ -1,11 +1,10 @@
 """Nesting the language allows (LANGUAGE.md section 2: at least 256 levels) against Python's
 own limits: 200 nested brackets in an expression, 100 levels of indentation."""
 
+from aerolang.backends.python.emit import emit_module
 from hypothesis import given
 from hypothesis import strategies as st
 from pybackend_support import import_file
-
-from aerolang.backends.python.emit import emit_module
 
 from aerolang.compiler import compile_source, run_with_deep_stack
 
@@ -30,8 +29,10 @@ def test_an_expression_256_deep_is_cut_into_statements(tmp_path):
 
 def test_a_long_flat_chain_is_one_expression(tmp_path):
     """2,000 terms, as deep as a chain may be: folded into one expression (no brackets to count)."""
-    text = ("MODULE chain\nCOMPONENT S\n  INPUT x: F64\n  OUTPUT y: F64 = 0\n  LOOP l PERIOD 1[s]\n"
-            f"    y = {' + '.join(['x'] * 2000)}\n  END\nEND\n")
+    text = (
+        "MODULE chain\nCOMPONENT S\n  INPUT x: F64\n  OUTPUT y: F64 = 0\n  LOOP l PERIOD 1[s]\n"
+        f"    y = {' + '.join(['x'] * 2000)}\n  END\nEND\n"
+    )
     (path,) = _generate(text, tmp_path)
     assert "_t" not in path.read_text()
     s = import_file(path).S()
@@ -40,12 +41,18 @@ def test_a_long_flat_chain_is_one_expression(tmp_path):
     assert s.y == 1000.0
 
 
-@given(st.recursive(st.sampled_from(["x", "1.0"]),
-                    lambda inner: st.one_of(st.builds("({} + {})".format, inner, inner),
-                                            st.builds("f[{}]".format, inner),
-                                            st.builds("{} * {}".format, inner, inner)),
-                    max_leaves=60),
-       st.integers(1, 45))
+@given(
+    st.recursive(
+        st.sampled_from(["x", "1.0"]),
+        lambda inner: st.one_of(
+            st.builds("({} + {})".format, inner, inner),
+            st.builds("f[{}]".format, inner),
+            st.builds("{} * {}".format, inner, inner),
+        ),
+        max_leaves=60,
+    ),
+    st.integers(1, 45),
+)
 def test_bracket_depth_by_innermost_pairs_is_the_depth(text, limit):
     from aerolang.backends.python.body import _nests_below
 
