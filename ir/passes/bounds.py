@@ -204,16 +204,15 @@ class IndexRanges:
                     return None
                 r = {"add": x + y, "sub": x - y, "mul": x * y}[op]
                 return r if -(2**31) <= r.lo and r.hi < 2**31 else None  # no wrap-around
-            case nodes.Call(func="clamp", args=(x, lo, hi)):
-                low, high = self.of(lo, depth), self.of(hi, depth)
-                if low is None or high is None:
+            case nodes.Call(func="clamp", args=(x, lo, hi)) if isinstance(x.type, Int):
+                # clamp(x, lo, hi) is min(max(x, lo), hi) (docs/language.md): the max rule, then
+                # the min rule; each bound of the result is the same function of the operands'
+                # bounds on that side. An unknown operand is still an I32.
+                a, low, high = self.of(x, depth), self.of(lo, depth), self.of(hi, depth)
+                if low is None and high is None:
                     return None
-                inner = self.of(x, depth)
-                if inner is not None:
-                    return Interval(
-                        max(low.lo, min(inner.lo, high.hi)), min(high.hi, max(inner.hi, low.lo))
-                    )
-                return Interval(low.lo, high.hi)
+                a, low, high = a or I32_RANGE, low or I32_RANGE, high or I32_RANGE
+                return Interval(min(max(a.lo, low.lo), high.lo), min(max(a.hi, low.hi), high.hi))
             case nodes.Call(func="min" | "max" as f, args=(a, b)) if isinstance(a.type, Int):
                 x, y = self.of(a, depth), self.of(b, depth)
                 if x is None and y is None:
