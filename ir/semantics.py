@@ -3,6 +3,8 @@ constant evaluator uses them, and the Python backend's runtime and the C runtime
 
 import math
 
+from aerolang.ir import portable_math
+
 I32_MIN = -(2**31)
 I32_MAX = 2**31 - 1
 
@@ -61,6 +63,4 @@ def float_div(a: float, b: float) -> float:
 
 def portable_function(name: str):
     """AeroLang's own implementation of a function (section 8): never the platform's libm."""
-    from aerolang.backends.python import portable_math
-
     return getattr(portable_math, name)

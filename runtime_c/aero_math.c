@@ -2,7 +2,7 @@
  * aero_math.c - AeroLang's portable elementary functions in binary64 (and binary32 by one
  * final rounding). Only IEEE-754 + - * /, sqrt and exact bit manipulations are used, each
  * operation rounded to binary64, so the bits are reproducible on any IEEE platform built
- * with -std=c99 -ffp-contract=off. backends/python/portable_math.py mirrors every operation
+ * with -std=c99 -ffp-contract=off. ir/portable_math.py mirrors every operation
  * in the same order; change both together (tests/math checks them bit for bit).
  *
  * Algorithms and minimax coefficients follow Sun's fdlibm (k_sin, k_cos, k_tan, e_asin,

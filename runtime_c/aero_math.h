@@ -4,7 +4,7 @@
  * Built from IEEE-754 + - * / and sqrt plus exact bit manipulations only, so the result
  * bits are the same on every IEEE platform compiled with -std=c99 -ffp-contract=off
  * (host x86-64, Cortex-M4F, Cortex-M3 soft-float) and in the Python mirror
- * backends/python/portable_math.py. The F32 variants evaluate in binary64 and round once.
+ * ir/portable_math.py. The F32 variants evaluate in binary64 and round once.
  * Accuracy and argument ranges: docs/portable-math.md.
  */
 #ifndef AERO_MATH_H

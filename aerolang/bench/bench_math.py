@@ -1,4 +1,4 @@
-"""Portable math (runtime_c/aero_math.c, backends/python/portable_math.py) against the platform's libm.
+"""Portable math (runtime_c/aero_math.c, ir/portable_math.py) against the platform's libm.
 
 - host: ns per call of aero_* against glibc's libm, both in one C program built with gcc -O2;
 - Python: ns per call of the pure-Python mirror (the backend's --exact mode) against `math`;
@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from aerolang.backends.c import cortexm
-from aerolang.backends.python import portable_math as pm
+from aerolang.ir import portable_math as pm
 
 REPO = Path(__file__).resolve().parents[2]
 RUNTIME = REPO / "runtime_c"

@@ -10,18 +10,18 @@ from fractions import Fraction
 from math import lcm
 from pathlib import Path
 
-from aerolang.backends.python import portable_math, runtime
+from aerolang.backends.python import runtime
 from aerolang.backends.python.body import BodyEmitter, instr_operands, temp_uses
 from aerolang.backends.python.names import PYTHON_KEYWORDS, Scope, python_name
 from aerolang.backends.python.operators import Printer
 from aerolang.backends.templating import render
-from aerolang.ir import nodes
+from aerolang.ir import nodes, portable_math
 from aerolang.ir.passes.bounds import IndexRanges as Ranges
 from aerolang.ir.types import Bool, Float, Int, List, Pool
 from aerolang.ir.walk import instructions
 
 RUNTIME_MODULE = "aerolang.backends.python.runtime"
-PORTABLE_MODULE = "aerolang.backends.python.portable_math"
+PORTABLE_MODULE = "aerolang.ir.portable_math"
 GENERATED_NAMES = frozenset(runtime.__all__) | frozenset(portable_math.__all__)
 TICK = "_tick"
 
@@ -116,7 +116,7 @@ class ModuleEmitter:
         local = sorted(n for n in self.used if n not in portable)
         return [
             _import_line(mod, names)
-            for mod, names in ((PORTABLE_MODULE, portable), (RUNTIME_MODULE, local))
+            for mod, names in sorted(((PORTABLE_MODULE, portable), (RUNTIME_MODULE, local)))
             if names
         ]
 

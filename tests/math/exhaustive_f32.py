@@ -14,7 +14,7 @@ from pathlib import Path
 
 import mpmath
 import numpy as np
-from aerolang.backends.python import portable_math as pm
+from aerolang.ir import portable_math as pm
 
 HERE = Path(__file__).resolve().parent
 RUNTIME = HERE.parents[1] / "runtime_c"

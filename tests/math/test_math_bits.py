@@ -8,7 +8,7 @@ over the whole domain and the hard cases (math_support.unary_args). The longer c
 import os
 
 import pytest
-from aerolang.backends.python import portable_math as pm
+from aerolang.ir import portable_math as pm
 from math_support import (
     ALL32,
     ALL64,

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from aerolang.backends.c import cortexm
-from aerolang.backends.python import portable_math as pm
+from aerolang.ir import portable_math as pm
 from math_support import (
     ALL64,
     BINARY,

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from aerolang.backends.python import portable_math as pm
+from aerolang.ir import portable_math as pm
 from hypothesis import given, settings
 from hypothesis import strategies as st
 

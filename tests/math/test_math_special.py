@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 import pytest
-from aerolang.backends.python import portable_math as pm
+from aerolang.ir import portable_math as pm
 
 INF = math.inf
 NAN = math.nan

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from aerolang.backends.python import portable_math
+from aerolang.ir import portable_math
 from aerolang.ir.interpreter import Interpreter, InterpreterError
 
 from aerolang.compiler import compile_source

@@ -8,7 +8,7 @@ import struct
 
 import numpy as np
 import pytest
-from aerolang.backends.python import portable_math
+from aerolang.ir import portable_math
 from aerolang.backends.python.emit import ModuleEmitter
 from aerolang.backends.python.runtime import Pool as PyPool
 from aerolang.ir.types import Int, Pool

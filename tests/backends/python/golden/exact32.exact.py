@@ -3,15 +3,8 @@
 # the functions are AeroLang's portable implementations, so results are bit-identical to the C backend.
 """AeroLang MODULE exact32, units erased: every value is a plain number in its declared unit."""
 
-from aerolang.backends.python.portable_math import (
-    atan2f,
-    cosf,
-    expf,
-    hypotf,
-    logf,
-    sinf,
-)
 from aerolang.backends.python.runtime import binary32_field, f32, float_div, sqrt
+from aerolang.ir.portable_math import atan2f, cosf, expf, hypotf, logf, sinf
 
 TENTH = 0.10000000149011612  # CONST F32
 

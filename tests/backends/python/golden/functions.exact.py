@@ -3,7 +3,8 @@
 # the functions are AeroLang's portable implementations, so results are bit-identical to the C backend.
 """AeroLang MODULE functions, units erased: every value is a plain number in its declared unit."""
 
-from aerolang.backends.python.portable_math import (
+from aerolang.backends.python.runtime import f32, floor, isfinite, isnan, sqrt
+from aerolang.ir.portable_math import (
     acos,
     asin,
     atan,
@@ -17,7 +18,6 @@ from aerolang.backends.python.portable_math import (
     sinf,
     tan,
 )
-from aerolang.backends.python.runtime import f32, floor, isfinite, isnan, sqrt
 
 
 class Math:

@@ -1,4 +1,6 @@
-"""AeroLang's portable elementary functions: the bit-identical mirror of runtime_c/aero_math.c.
+"""AeroLang's portable elementary functions: the reference semantics of section 8 (the IR owns
+them; constant evaluation, the interpreter and the Python backend's --exact mode call them) and the
+bit-identical mirror of runtime_c/aero_math.c.
 
 Python floats are IEEE-754 binary64 with round-to-nearest and no fused multiply-add, so
 repeating the C code's operations in the same order gives the same bits. Each function
