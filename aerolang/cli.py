@@ -49,6 +49,10 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["lsp"]:
+        from aerolang.lsp.server import main as serve
+
+        return serve()
     check_only = bool(argv) and argv[0] == "check"
     if check_only:
         argv = argv[1:]

@@ -8,9 +8,11 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 
 from aerolang.diagnostics import Diagnostics
+from aerolang.frontend import ast
 from aerolang.frontend.parse import decode, parse
 from aerolang.ir import nodes
 from aerolang.ir.lower import lower_module
+from aerolang.ir.lowering.record import LoweringRecord
 from aerolang.ir.passes import pipeline
 from aerolang.source import SourceFile, Span
 
@@ -54,20 +56,46 @@ def compile_source(data: bytes, path: str, target: str | None = None) -> Compila
         return run_with_deep_stack(_compile, data, path, target)
 
 
-def _compile(data: bytes, path: str, target: str | None) -> Compilation:
+@dataclass(frozen=True, slots=True)
+class Analysis:
+    """Everything a tool may want of a program, kept even when it has errors: the syntax tree
+    (None after a syntax error), the IR as far as it could be built, and, when asked for, the type
+    of each expression and the symbol of each name."""
+
+    source: SourceFile
+    diagnostics: Diagnostics
+    tree: ast.Module | None
+    module: nodes.Module | None
+    record: LoweringRecord | None
+
+
+def analyse(data: bytes, path: str, target: str | None = None, record: bool = True) -> Analysis:
+    """`compile_source` for tools: nothing is thrown away when the program has errors."""
+    with _no_cycle_collection():
+        return run_with_deep_stack(_analyse, data, path, target, record)
+
+
+def _analyse(data: bytes, path: str, target: str | None, record: bool) -> Analysis:
     diags = Diagnostics()
     source = decode(data, path, diags)
     if diags.has_errors:
-        return Compilation(source, diags, None)
+        return Analysis(source, diags, None, None, None)
     tree = parse(source, diags)
     if tree is None:
-        return Compilation(source, diags, None)
+        return Analysis(source, diags, None, None, None)
+    seen = LoweringRecord() if record else None
     try:
-        module = lower_module(tree, source, diags)
+        module = lower_module(tree, source, diags, seen)
         pipeline.run_checks(module, diags, target)
     except Exception as err:
         raise InternalError(path, getattr(err, "aerolang_position", None)) from err
-    return Compilation(source, diags, None if diags.has_errors else module)
+    return Analysis(source, diags, tree, module, seen)
+
+
+def _compile(data: bytes, path: str, target: str | None) -> Compilation:
+    result = _analyse(data, path, target, record=False)
+    ok = not result.diagnostics.has_errors
+    return Compilation(result.source, result.diagnostics, result.module if ok else None)
 
 
 _on_deep_stack = threading.local()

@@ -4,6 +4,7 @@ component)."""
 
 from dataclasses import dataclass, field
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 from aerolang.frontend import ast
 from aerolang.ir import nodes
@@ -14,6 +15,9 @@ from aerolang.ir.units import ONE
 
 from aerolang.diagnostics import Diagnostics, note
 from aerolang.source import SourceFile, Span
+
+if TYPE_CHECKING:
+    from aerolang.ir.lowering.record import LoweringRecord
 
 MAX_POOL_SIZE = 2**31 - 1  # indices are I32
 
@@ -76,6 +80,7 @@ class ModuleContext:
     # The operand types of each `*` and `/` lowered, by AST node, for the note on how a unit came about.
     operand_types: dict[int, tuple[Type, Type]] = field(default_factory=dict)
     position: Span | None = None  # the statement being lowered, for an internal error report
+    record: "LoweringRecord | None" = None  # for tools: what each expression and name was
 
     def snippet(self, span: Span) -> str:
         lines = self.source.lines

@@ -5,6 +5,7 @@ from aerolang.frontend import ast
 from aerolang.ir import nodes
 from aerolang.ir.context import ComponentInfo, FieldInfo, ModuleContext, ParamSig, ProcSig
 from aerolang.ir.lowering import BodyLowerer, Symbol
+from aerolang.ir.lowering.record import LoweringRecord
 from aerolang.ir.types import ERROR, Error, Float, List, Pool, Type
 
 from aerolang.diagnostics import Diagnostics, help_, note
@@ -13,8 +14,13 @@ from aerolang.source import SourceFile
 KNOWN_ANNOTATIONS = {"EMBEDDED"}
 
 
-def lower_module(module: ast.Module, source: SourceFile, diags: Diagnostics) -> nodes.Module:
-    m = ModuleContext(source, diags, _annotations(module.annotations, diags))
+def lower_module(
+    module: ast.Module,
+    source: SourceFile,
+    diags: Diagnostics,
+    record: LoweringRecord | None = None,
+) -> nodes.Module:
+    m = ModuleContext(source, diags, _annotations(module.annotations, diags), record=record)
     try:
         return _lower(module, m)
     except Exception as err:  # a compiler bug: remember the statement it struck at, for the report

@@ -95,6 +95,8 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules):
             )
             return
         self.scopes[-1][name] = sym
+        if self.m.record is not None:
+            self.m.record.names.append((sym.span, name, sym))
 
     def lookup(self, name: str) -> Symbol | None:
         for scope in reversed(self.scopes):

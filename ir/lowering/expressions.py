@@ -30,6 +30,12 @@ class ExpressionLowering:
     """Mixed into BodyLowerer."""
 
     def expr(self, e: ast.Expr, hint: Type | None) -> nodes.Operand:
+        value = self._expr(e, hint)
+        if self.m.record is not None:
+            self.m.record.expressions.append((e.span, value.type))
+        return value
+
+    def _expr(self, e: ast.Expr, hint: Type | None) -> nodes.Operand:
         if hint is None and self.is_open(e):
             hint = Float(32) if has_float_literal(e) else I32
         match e:
@@ -102,6 +108,8 @@ class ExpressionLowering:
         """A name or `sub.member` as an operand (None after reporting why not)."""
         if isinstance(e, ast.Member):
             sym = self.lookup(e.base.name)
+            if sym is not None and self.m.record is not None:
+                self.m.record.names.append((e.base.span, e.base.name, sym))
             if sym is None or sym.kind != "instance":
                 self._not_an_instance(e.base, sym)
                 return None, None
@@ -115,8 +123,12 @@ class ExpressionLowering:
                         f" ({sym.component} has no field '{e.member}')",
                     )
                 return None, None
+            if self.m.record is not None:
+                self.m.record.names.append((e.member_span, e.member, field.symbol))
             return nodes.FieldRef((e.base.name,), e.member, field.kind, field.type), field.symbol
         sym = self.lookup(e.name)
+        if sym is not None and self.m.record is not None:
+            self.m.record.names.append((e.span, e.name, sym))
         if sym is None:
             self._undefined(e.name, e.span)
             return None, None

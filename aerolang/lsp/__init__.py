@@ -1,0 +1,1 @@
+"""The AeroLang language server: `aerolangc lsp` (server.py), answering from analysis.py."""

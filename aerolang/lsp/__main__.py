@@ -1,0 +1,5 @@
+import sys
+
+from aerolang.lsp.server import main
+
+sys.exit(main())
