@@ -28,7 +28,12 @@ def _parser() -> argparse.ArgumentParser:
         epilog=EXAMPLES,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("file", help="the .aero source file (or `check FILE` to type-check only)")
+    p.add_argument(
+        "file", help="the .aero source file, - for standard input (`check FILE` to type-check only)"
+    )
+    p.add_argument(
+        "-v", "--verbose", action="store_true", help="say what was checked when there is no error"
+    )
     p.add_argument("--target", choices=("py", "c"), help="generate Python or C")
     p.add_argument("-o", "--output", metavar="DIR", help="directory for the generated files")
     p.add_argument(
@@ -53,6 +58,8 @@ def main(argv: list[str] | None = None) -> int:
         from aerolang.lsp.server import main as serve
 
         return serve()
+    if argv[:1] == ["units"]:
+        return _units(argv[1:])
     check_only = bool(argv) and argv[0] == "check"
     if check_only:
         argv = argv[1:]
@@ -65,7 +72,9 @@ def main(argv: list[str] | None = None) -> int:
         _parser().error("--target needs -o DIR")
     path = Path(args.file)
     try:
-        data = path.read_bytes()
+        data = sys.stdin.buffer.read() if args.file == "-" else path.read_bytes()
+        if args.file == "-":
+            args.file = "<stdin>"
     except OSError as err:
         print(f"aerolangc: cannot read {args.file}: {err.strerror}", file=sys.stderr)
         return 2
@@ -91,6 +100,8 @@ def _run(args, data: bytes, check_only: bool) -> int:
     if not result.ok:
         return 1
     if check_only:
+        if args.verbose:
+            print(_checked_summary(result), file=sys.stderr)
         return 0
     if args.emit == "ir":
         from aerolang.ir.printer import print_module
@@ -106,6 +117,38 @@ def _run(args, data: bytes, check_only: bool) -> int:
         return 2
     for path in written:
         print(f"wrote {path}", file=sys.stderr)
+    return 0
+
+
+def _checked_summary(result: Compilation) -> str:
+    module = result.module
+    assert module is not None
+    loops = sum(len(c.loops) for c in module.components)
+    embedded = sum(c.embedded for c in module.components)
+    warnings = sum(d.severity == "warning" for d in result.diagnostics.items)
+    return (
+        f"{result.source.path}: module {module.name}: {len(module.components)} component(s), "
+        f"{loops} loop(s), {embedded} @EMBEDDED; syntax, names, types, units and scales, periods "
+        f"and the @EMBEDDED rules checked: no errors, {warnings} warning(s)"
+    )
+
+
+def _units(argv: list[str]) -> int:
+    from aerolang.unit_listing import render, unit_rows
+
+    p = argparse.ArgumentParser(
+        prog="aerolangc units",
+        description="The built-in units: dimension, exact scale to SI, whether SI prefixes apply. "
+        "QUERY is a unit name (prefixes allowed: kN, ms), part of one, or a dimension (m/s).",
+    )
+    p.add_argument("query", nargs="?", help="a unit, part of a name, or a dimension")
+    args = p.parse_args(argv)
+    rows = unit_rows(args.query)
+    if not isinstance(rows, list):
+        hint = f" ({rows.help})" if rows.help else ""
+        print(f"aerolangc units: {rows.message}{hint}", file=sys.stderr)
+        return 1
+    print(render(rows))
     return 0
 
 
