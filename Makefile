@@ -24,10 +24,17 @@ toolchain:
 	    --no-install-recommends $(APT_PACKAGES) >/dev/null; \
 	fi
 
+# The TextMate grammar's tests tokenise with VS Code's own tokeniser (npm: vscode-textmate).
+EDITOR_TOOLS := editors/textmate/node_modules/.installed
+$(EDITOR_TOOLS): editors/textmate/package-lock.json
+	@if command -v npm >/dev/null; then \
+	  npm ci --prefix editors/textmate --no-audit --no-fund --silent && touch $@; \
+	else echo "npm not found: the TextMate grammar tests will be skipped"; fi
+
 demo: install toolchain
 	$(PY) -m aerolang.demo
 
-test: install toolchain
+test: install toolchain $(EDITOR_TOOLS)
 	$(PY) -m pytest -q -p no:cacheprovider
 
 # Long campaigns: random programs across the backends and front-end fuzzing, then 10 million
