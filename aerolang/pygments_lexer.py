@@ -2,6 +2,8 @@
 code: keywords, types with their units, units in brackets and after TO, numbers, comments. The
 token classes follow the TextMate grammar in editors/textmate/."""
 
+from typing import ClassVar
+
 from pygments.lexer import RegexLexer, bygroups, words
 from pygments.token import (
     Comment,
@@ -33,11 +35,11 @@ _FUNCTIONS = (
 
 class AeroLangLexer(RegexLexer):
     name = "AeroLang"
-    aliases = ["aerolang", "aero"]
-    filenames = ["*.aero"]
-    mimetypes = ["text/x-aerolang"]
+    aliases: ClassVar[list[str]] = ["aerolang", "aero"]
+    filenames: ClassVar[list[str]] = ["*.aero"]
+    mimetypes: ClassVar[list[str]] = ["text/x-aerolang"]
 
-    tokens = {
+    tokens: ClassVar[dict] = {
         "root": [
             (r"[ \t\r\f]+", Whitespace),
             (r"\n", Whitespace),
