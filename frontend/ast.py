@@ -165,6 +165,21 @@ class ConvertTo:
     span: Span
 
 
+@dataclass(frozen=True, slots=True)
+class Old:
+    """`OLD(x)` in a component's ENSURE: the value x had before the step."""
+
+    name: Name
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Result:
+    """`RESULT` in a PROC's ENSURE: the value being returned."""
+
+    span: Span
+
+
 Expr = (
     Number
     | Bool
@@ -178,6 +193,8 @@ Expr = (
     | Binary
     | Power
     | ConvertTo
+    | Old
+    | Result
 )
 
 # --- statements -----------------------------------------------------------------------------
@@ -242,7 +259,28 @@ class ExprStmt:
     span: Span
 
 
-Stmt = Let | Assign | If | For | While | Return | ExprStmt
+@dataclass(frozen=True, slots=True)
+class ClauseRange:
+    """`FOR i IN a..b:` before a clause's condition."""
+
+    var: str
+    var_span: Span
+    start: Expr
+    stop: Expr
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Clause:
+    """A contract clause (LANGUAGE.md section 11): a component member, or a statement."""
+
+    kind: str  # REQUIRE ENSURE INVARIANT ASSERT
+    range: ClauseRange | None
+    condition: Expr
+    span: Span
+
+
+Stmt = Let | Assign | If | For | While | Return | ExprStmt | Clause
 
 # --- declarations ---------------------------------------------------------------------------
 
@@ -324,7 +362,7 @@ class ComponentDecl:
     name: str
     name_span: Span
     annotations: tuple[Annotation, ...]
-    members: tuple[FieldDecl | InstanceDecl | ProcDecl | LoopDecl, ...]
+    members: tuple[FieldDecl | InstanceDecl | ProcDecl | LoopDecl | Clause, ...]
     span: Span
 
 

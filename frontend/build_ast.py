@@ -5,7 +5,7 @@ from fractions import Fraction
 
 from aerolang.frontend import ast
 from aerolang.frontend.lexing import Token
-from aerolang.frontend.syntax_errors import KEYWORDS
+from aerolang.frontend.syntax_errors import KEYWORDS, V2_KEYWORDS
 
 from aerolang.source import Span
 
@@ -29,6 +29,13 @@ def _upto(span: Span, last) -> Span:
 
 
 def _ident(tok: Token) -> str:
+    if tok.value in V2_KEYWORDS:
+        raise SyntaxProblem(
+            "E0001",
+            f"'{tok.value}' is a keyword since v2 and cannot be used as a name",
+            tok.span,
+            f"rename it, e.g. '{tok.value.lower()}_value'",
+        )
     if tok.value in KEYWORDS:
         raise SyntaxProblem(
             "E0001", f"'{tok.value}' is a reserved keyword and cannot be used as a name", tok.span
@@ -215,6 +222,31 @@ class AstBuilder:
                 "a call on its own line must be a PROC call",
             )
         return ast.ExprStmt(call, call.span)
+
+    # --- contracts ------------------------------------------------------------------------------
+    def _clause(self, kind, span, clause_range, condition):
+        return ast.Clause(kind, clause_range, condition, _upto(span, condition))
+
+    def require_clause(self, span, clause_range, condition):
+        return self._clause("REQUIRE", span, clause_range, condition)
+
+    def ensure_clause(self, span, clause_range, condition):
+        return self._clause("ENSURE", span, clause_range, condition)
+
+    def invariant_clause(self, span, clause_range, condition):
+        return self._clause("INVARIANT", span, clause_range, condition)
+
+    def assert_clause(self, span, clause_range, condition):
+        return self._clause("ASSERT", span, clause_range, condition)
+
+    def clause_range(self, span, var, start, stop):
+        return ast.ClauseRange(_ident(var), var.span, start, stop, span)
+
+    def old(self, span, name):
+        return ast.Old(ast.Name(_ident(name), name.span), span)
+
+    def result(self, span):
+        return ast.Result(span)
 
     # --- expressions --------------------------------------------------------------------------
     def _binary(self, span, left, op, right, op_span):

@@ -45,8 +45,12 @@ KEYWORDS = frozenset(
         "ENSURE",
         "INVARIANT",
         "ASSERT",
+        "OLD",
+        "RESULT",
     ]
 )
+# Identifiers in v1 (LANGUAGE.md section 13): a v1 program using one is told so.
+V2_KEYWORDS = frozenset(["OLD", "RESULT"])
 
 _NAMED = {
     "NAME": "a name",
@@ -66,6 +70,8 @@ _EXPRESSION_STARTS = {"NAME", "NUMBER", "LPAR"}
 _UNIT_STARTS = {"NAME", "NUMBER", "LPAR"}
 _STATEMENT_STARTS = {"NAME", "LET", "IF", "FOR", "WHILE", "RETURN"}
 _MEMBER_STARTS = {"PARAM", "INPUT", "OUTPUT", "STATE", "INSTANCE", "PROC", "LOOP"}
+# Contract clauses may start a member or a statement; a statement or member says it all.
+_CLAUSE_STARTS = {"REQUIRE", "ENSURE", "INVARIANT", "ASSERT"}
 _OPERATORS = {
     "MUL_OP",
     "ADD_OP",
@@ -111,6 +117,8 @@ def _expected_phrase(tables: Tables, expected: set[str], previous: Token | None)
     if prev == ":" and "SCALAR_KIND" in expected:
         return "a type after ':' (such as F32@m/s, I32, BOOL or POOL<F32, 8>)"
     words = []
+    if _MEMBER_STARTS <= expected or _STATEMENT_STARTS <= expected:
+        expected = expected - _CLAUSE_STARTS
     if _MEMBER_STARTS <= expected:
         words.append("a member (PARAM, INPUT, OUTPUT, STATE, INSTANCE, PROC or LOOP)")
         expected = expected - _MEMBER_STARTS

@@ -262,6 +262,8 @@ class Interpreter:
                     self._block(frame, body)
             case nodes.Return(value=v):
                 raise _Returned(None if v is None else val(v))
+            case nodes.Assert():
+                pass  # clauses change no result (ir/contracts.py compiles them into checks)
             case _:
                 raise AssertionError(instr)
 

@@ -131,6 +131,8 @@ def _initial_value(
 def _collect_members(m: ModuleContext, info: ComponentInfo) -> None:
     seen: dict[str, ast.Span] = {}
     for member in info.decl.members:
+        if isinstance(member, ast.Clause):
+            continue  # lowered with the component's bodies (_component)
         if member.name in seen:
             m.diags.error(
                 "E0201",
@@ -203,7 +205,26 @@ def _component(m: ModuleContext, info: ComponentInfo) -> nodes.Component:
         ordered,
         base_tick,
         info.decl.name_span,
+        _component_clauses(m, info),
     )
+
+
+def _component_clauses(m: ModuleContext, info: ComponentInfo) -> tuple[nodes.Clause, ...]:
+    clauses = []
+    for member in info.decl.members:
+        if isinstance(member, ast.Clause):
+            if member.kind == "ASSERT":
+                m.diags.error(
+                    "E0500",
+                    "ASSERT is a statement: it belongs in a PROC or LOOP body",
+                    member.span,
+                    help_("a condition that holds after every step is an ENSURE or INVARIANT"),
+                )
+                continue
+            clause = BodyLowerer(m, info, "clause").clause(member, "component")
+            if clause is not None:
+                clauses.append(clause)
+    return tuple(clauses)
 
 
 def _field(m: ModuleContext, fi: FieldInfo) -> nodes.Field | None:
@@ -238,7 +259,17 @@ def _proc(m: ModuleContext, info: ComponentInfo, p: ast.ProcDecl) -> nodes.Proc:
         lowerer.declare(
             param.name, Symbol("param", local, param_sig.type, param.span, param_sig.written)
         )
-    body = lowerer.block(p.body)
+    leading = 0  # the REQUIREs and ENSUREs before the first statement are the PROC's contract
+    while (
+        leading < len(p.body)
+        and isinstance(p.body[leading], ast.Clause)
+        and p.body[leading].kind in ("REQUIRE", "ENSURE")
+    ):
+        leading += 1
+    clauses = tuple(
+        c for c in (lowerer.clause(stmt, "proc") for stmt in p.body[:leading]) if c is not None
+    )
+    body = lowerer.block(p.body[leading:])
     from aerolang.ir.passes.returns import always_returns
 
     if sig.result is not None and not isinstance(sig.result, Error) and not always_returns(body):
@@ -248,7 +279,7 @@ def _proc(m: ModuleContext, info: ComponentInfo, p: ast.ProcDecl) -> nodes.Proc:
             p.name_span,
             help_("end every path through the PROC with RETURN <value>"),
         )
-    return nodes.Proc(p.name, tuple(params), sig.result, sig.unit_vars, body, p.name_span)
+    return nodes.Proc(p.name, tuple(params), sig.result, sig.unit_vars, body, p.name_span, clauses)
 
 
 def _loop(m: ModuleContext, info: ComponentInfo, loop: ast.LoopDecl):

@@ -55,7 +55,25 @@ class ConstRef:
     type: Scalar
 
 
-Operand = Const | Temp | Local | FieldRef | ConstRef
+@dataclass(frozen=True, slots=True)
+class Old:
+    """`OLD(x)` in a component's ENSURE: the value the STATE or OUTPUT `field` had before the step."""
+
+    field: FieldRef
+
+    @property
+    def type(self) -> Type:
+        return self.field.type
+
+
+@dataclass(frozen=True, slots=True)
+class Result:
+    """`RESULT` in a PROC's ENSURE: the value the PROC returns."""
+
+    type: Type
+
+
+Operand = Const | Temp | Local | FieldRef | ConstRef | Old | Result
 Variable = Local | FieldRef
 
 # --- instructions ---------------------------------------------------------------------------
@@ -207,6 +225,37 @@ class Return:
     span: Span
 
 
+@dataclass(frozen=True, slots=True)
+class ClauseRange:
+    """`FOR var IN start..stop:`: the condition must hold for every var in [start, stop)."""
+
+    var: Local
+    start: int
+    stop: int
+
+
+@dataclass(frozen=True, slots=True)
+class Clause:
+    """A contract clause (section 11). `block` computes `condition` (no writes, no PROC calls);
+    `id` numbers the clauses of a module from 1 in the order they are lowered (the C id)."""
+
+    id: int
+    kind: str  # REQUIRE ENSURE INVARIANT ASSERT
+    text: str  # the condition as written, for messages
+    range: ClauseRange | None
+    block: Block
+    condition: Operand
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Assert:
+    """An ASSERT statement: changes nothing; checked only under --contracts check and by verify."""
+
+    clause: Clause
+    span: Span
+
+
 Instr = (
     BinOp
     | UnOp
@@ -223,6 +272,7 @@ Instr = (
     | For
     | While
     | Return
+    | Assert
 )
 
 # --- declarations -------------------------------------------------------------------------
@@ -262,6 +312,7 @@ class Proc:
     unit_vars: tuple[str, ...]
     body: Block
     span: Span
+    clauses: tuple[Clause, ...] = ()  # REQUIREs then ENSUREs, before the first statement
 
 
 @dataclass(frozen=True, slots=True)
@@ -284,6 +335,7 @@ class Component:
     loops: tuple[Loop, ...]  # in schedule order: increasing period, ties in source order
     base_tick_seconds: Fraction | None  # None when the component has no LOOP
     span: Span
+    clauses: tuple[Clause, ...] = ()  # REQUIRE, ENSURE and INVARIANT members, in source order
 
 
 @dataclass(frozen=True, slots=True)

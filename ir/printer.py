@@ -16,6 +16,10 @@ def operand(op: nodes.Operand) -> str:
             return ".".join(("self", *path, n))
         case nodes.ConstRef(name=n):
             return f"@{n}"
+        case nodes.Old(field=f):
+            return f"old({operand(f)})"
+        case nodes.Result():
+            return "result"
     raise AssertionError(op)
 
 
@@ -92,7 +96,21 @@ def instr_lines(i: nodes.Instr, indent: str) -> list[str]:
                 + block_lines(body, indent + "  ")
                 + [f"{indent}}}"]
             )
+        case nodes.Assert(clause=c):
+            return clause_lines(c, indent)
     raise AssertionError(i)
+
+
+def clause_lines(c: nodes.Clause, indent: str) -> list[str]:
+    """`require #1 [for i in 0..4] "as written" {` its block `} %n`."""
+    quantifier = (
+        f" for {c.range.var.name} in {c.range.start}..{c.range.stop}" if c.range is not None else ""
+    )
+    return (
+        [f'{indent}{c.kind.lower()} #{c.id}{quantifier} "{c.text}" {{']
+        + block_lines(c.block, indent + "  ")
+        + [f"{indent}}} {operand(c.condition)}"]
+    )
 
 
 def block_lines(block: nodes.Block, indent: str) -> list[str]:
@@ -125,12 +143,16 @@ def print_module(m: nodes.Module) -> str:
             generic = f"<{', '.join(p.unit_vars)}>" if p.unit_vars else ""
             result = f" -> {p.result}" if p.result is not None else ""
             out.append(f"  proc {p.name}{generic}({params}){result} {{")
+            for c in p.clauses:
+                out += clause_lines(c, "    ")
             out += block_lines(p.body, "    ")
             out.append("  }")
         for loop in comp.loops:
             out.append(f"  loop {loop.name} period {operand(loop.period)} every {loop.every} {{")
             out += block_lines(loop.body, "    ")
             out.append("  }")
+        for c in comp.clauses:
+            out += clause_lines(c, "  ")
         out.append("}")
     for inst in m.instances:
         out.append(f"instance {inst.name}: {inst.component}({_args(inst)})")

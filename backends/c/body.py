@@ -402,6 +402,8 @@ class BodyWriter:
                 self.for_loop(i)
             case nodes.While():
                 self.while_loop(i)
+            case nodes.Assert():
+                pass  # --contracts off: no code (under check, ir/contracts.py rewrote it)
             case _:
                 raise AssertionError(i)
 

@@ -121,6 +121,8 @@ class BodyEmitter:
         lines: list[str] = []
         group: list = []
         for instr in block.body:
+            if isinstance(instr, nodes.Assert):
+                continue  # --contracts off: no code (under check, ir/contracts.py rewrote it)
             if _is_expression(instr):
                 group.append(instr)
                 continue

@@ -10,6 +10,7 @@ from aerolang.frontend import ast
 from aerolang.ir import nodes
 from aerolang.ir.context import ComponentInfo, ModuleContext, ProcSig
 from aerolang.ir.lowering.calls import CallLowering
+from aerolang.ir.lowering.contracts import ContractLowering
 from aerolang.ir.lowering.expressions import ExpressionLowering
 from aerolang.ir.lowering.literals import OpenLiterals
 from aerolang.ir.lowering.rules import TypingRules
@@ -22,7 +23,7 @@ from aerolang.source import Span
 READ_ONLY = {"PARAM": "a PARAM", "INPUT": "an INPUT"}
 
 
-class BodyLowerer(ExpressionLowering, CallLowering, TypingRules):
+class BodyLowerer(ExpressionLowering, CallLowering, TypingRules, ContractLowering):
     """Lowers one body. `mode` is "proc", "loop" or "const" (a constant expression). Statements and
     scopes are here; expressions, calls and the typing rules are in the mixins beside this file."""
 
@@ -129,6 +130,8 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules):
                 self.return_(s)
             case ast.ExprStmt(call=call):
                 self.call(call, None, want_value=False)
+            case ast.Clause():
+                self.clause_stmt(s)
 
     def let(self, s: ast.Let) -> None:
         declared = self.m.resolve_type(s.type, self.unit_vars) if s.type is not None else None

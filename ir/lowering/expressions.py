@@ -71,6 +71,10 @@ class ExpressionLowering:
                 return self.power(e, hint)
             case ast.ConvertTo():
                 return self.convert(e, hint)
+            case ast.Old():
+                return self.old(e)
+            case ast.Result():
+                return self.result_value(e)
         raise AssertionError(e)
 
     def number(self, e: ast.Number, hint: Type | None, negated: bool = False) -> nodes.Operand:
