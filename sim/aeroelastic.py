@@ -15,21 +15,29 @@ beam's response to a trial's loads is within tolerance of the shape tried; that 
 the wake convected. The first shape tried is the linear extrapolation of the last two steps' shapes,
 which is usually within tolerance already (one trial per step).
 
-Load transfer: the strip lift per span q(y) (N/m) and the torque per span about the elastic axis
-m(y) (N m/m) given at the strip stations are interpolated linearly onto the beam nodes and taken to
-zero at the tip, where the circulation of a lifting surface vanishes; the lift acts normal to the
-beam (small angles). The wing's own weight (inertia relief) is not modelled, which overstates the
-deflection slightly.
+Load transfer (work-equivalent): the lattice's strip loads, lift per span q and nose-up moment
+per span m about the spar point of the strip (both constant over each strip), become the nodal
+forces and torques that do the same virtual work on the beam's piecewise-linear (hat) shape
+functions, F_i = integral q N_i dy. Total lift and root moment are then conserved to round-off.
+The beam runs along the spar's own line, swept by Lambda (Planform.spar_sweep), with the
+coordinate xi = y / cos(Lambda): the strip moment about y splits into a torque about the spar,
+m cos(Lambda) per unit y, and a bending couple about the in-plane normal, -m sin(Lambda) per unit
+y, whose work on the bending slope is a pair of nodal forces; the section's streamwise incidence
+change, which the lattice sees, is phi = theta cos(Lambda) - w' sin(Lambda) (bend-twist coupling:
+an aft-swept wing that bends up washes out). The lift acts normal to the beam (small angles). The
+wing's own weight (inertia relief) is not modelled, which overstates the deflection slightly.
 """
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from aerolang.sim.beam import BeamResponse, CantileverBeam
+from aerolang.sim.beam import BeamResponse, CantileverBeam, hat_integrals, hat_values, nodal_slope
 from aerolang.sim.flight import planform
 from aerolang.sim.loads import AeroLoads, ElasticShape
 from aerolang.sim.mesh import LatticeSettings
+from aerolang.sim.planform import Planform
 from aerolang.sim.scenario import AeroelasticConfig, Scenario, StructureConfig
 from aerolang.sim.uvlm import FreeWakeUVLM, WakeSettings
 from aerolang.sim.vlm import SteadyVLM
@@ -40,26 +48,35 @@ class CoupledSolution:
     """The converged (or last) state of one aeroelastic step."""
 
     loads: AeroLoads
-    beam: BeamResponse | None  # None for the rigid wing
+    beam: BeamResponse | None  # None for the rigid wing; along the spar (xi, w, theta)
+    shape: ElasticShape | None  # the beam's answer as the lattice sees it (streamwise twist)
     iterations: int  # lattice solves used
     converged: bool
 
     @property
     def tip_deflection(self) -> float:
-        return 0.0 if self.beam is None else self.beam.tip_deflection
+        return 0.0 if self.shape is None else float(self.shape.w[-1])
 
     @property
     def tip_twist(self) -> float:
-        return 0.0 if self.beam is None else self.beam.tip_twist
+        """Streamwise tip twist (rotation about y, nose-up positive) [rad]."""
+        return 0.0 if self.shape is None else float(self.shape.phi[-1])
 
 
-def nodal_loads(loads: AeroLoads, y_nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Lift and torque per span at the beam nodes, zero at the tip node."""
-    tip = y_nodes[-1]
-    y = np.append(loads.y, tip)
-    q = np.interp(y_nodes, y, np.append(loads.lift_per_span, 0.0))
-    m = np.interp(y_nodes, y, np.append(loads.moment_per_span, 0.0))
-    return q, m
+def nodal_forces(
+    loads: AeroLoads, y_nodes: np.ndarray, spar_sweep: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """Work-equivalent nodal forces (N) and torques about the spar (N m) at the beam nodes, whose
+    spanwise stations are `y_nodes` (root to tip), from the strip loads of `loads`."""
+    edges = np.concatenate([[0.0], np.cumsum(loads.strip_width)])
+    weights = hat_integrals(y_nodes, edges)  # (nodes, strips)
+    hats = hat_values(y_nodes, np.clip(edges, y_nodes[0], y_nodes[-1]))
+    jumps = (hats[1:] - hats[:-1]).T  # (nodes, strips): integral of dN_i/dy over each strip
+    cos, sin = math.cos(spar_sweep), math.sin(spar_sweep)
+    couple = -loads.moment_per_span * sin * cos  # bending couple per unit spar length
+    forces = weights @ loads.lift_per_span + jumps @ couple
+    torques = cos * (weights @ loads.moment_per_span)
+    return forces, torques
 
 
 class AeroelasticWing:
@@ -73,61 +90,75 @@ class AeroelasticWing:
             1.0, structure.n_elements, structure.bending_stiffness, structure.torsional_stiffness
         )
         self._beam = self._unit_beam
-        # Current deflection and twist at the nodes (a shape in span fraction).
+        # Current deflection and torsion at the nodes along the spar (a shape in span fraction).
         self._w = np.zeros(structure.n_elements + 1)
-        self._phi = np.zeros(structure.n_elements + 1)
+        self._theta = np.zeros(structure.n_elements + 1)
         self._previous: tuple[np.ndarray, np.ndarray] | None = (
             None  # the step before's, for extrapolate()
         )
 
-    def beam(self, semi_span: float) -> CantileverBeam:
-        if semi_span != self._beam.y[-1]:
-            self._beam = self._unit_beam.with_length(semi_span)
+    def beam(self, wing: Planform) -> CantileverBeam:
+        """The spar of `wing` along its own line (length semi-span / cos(sweep))."""
+        length = wing.spar_length
+        if length != self._beam.y[-1]:
+            self._beam = self._unit_beam.with_length(length)
         return self._beam
 
-    def shape(self, semi_span: float) -> ElasticShape | None:
-        """The current elastic shape on a half-wing of `semi_span` m (None: rigid)."""
+    def shape(self, wing: Planform) -> ElasticShape | None:
+        """The current elastic shape on `wing` (None: rigid)."""
         if self.structure.rigid:
             return None
-        return ElasticShape(self.beam(semi_span).y, self._w, self._phi)
+        return self._as_shape(self.beam(wing), wing.spar_sweep, self._w, self._theta)
+
+    @staticmethod
+    def _as_shape(
+        beam: CantileverBeam, sweep: float, w: np.ndarray, theta: np.ndarray
+    ) -> ElasticShape:
+        """Deflection and streamwise twist theta cos(sweep) - w' sin(sweep) at the nodes' y."""
+        cos, sin = math.cos(sweep), math.sin(sweep)
+        phi = theta if sin == 0.0 else cos * theta - sin * nodal_slope(beam.y, w)
+        return ElasticShape(beam.y * cos, w, phi)
 
     def extrapolate(self) -> None:
         """Free wake: start the next step's iteration from the linear extrapolation of the last
         two steps' shapes (a shape moving at constant rate, as under a rate-limited span drive, is
         predicted exactly), so that nearly every step needs one trial."""
-        current = (self._w, self._phi)
+        current = (self._w, self._theta)
         if self._previous is not None:
             self._w = 2.0 * self._w - self._previous[0]
-            self._phi = 2.0 * self._phi - self._previous[1]
+            self._theta = 2.0 * self._theta - self._previous[1]
         self._previous = current
 
-    def update(self, loads: AeroLoads, semi_span: float) -> tuple[BeamResponse, bool]:
+    def update(self, loads: AeroLoads, wing: Planform) -> tuple[BeamResponse, bool]:
         """Beam response to `loads`; moves the current shape towards it; True if within tolerance."""
         cfg = self.settings
-        response = self.beam(semi_span).solve(*nodal_loads(loads, self._beam.y))
+        beam = self.beam(wing)
+        sweep = wing.spar_sweep
+        response = beam.solve_forces(*nodal_forces(loads, beam.y * math.cos(sweep), sweep))
         dw = response.deflection - self._w
-        dphi = response.twist - self._phi
+        dtheta = response.twist - self._theta
         converged = bool(
             np.max(np.abs(dw)) <= cfg.deflection_tolerance
-            and np.max(np.abs(dphi)) <= cfg.twist_tolerance
+            and np.max(np.abs(dtheta)) <= cfg.twist_tolerance
         )
         self._w = self._w + cfg.relaxation * dw
-        self._phi = self._phi + cfg.relaxation * dphi
+        self._theta = self._theta + cfg.relaxation * dtheta
         return response, converged
 
     def iterate(
-        self, loads_on: Callable[[ElasticShape | None], AeroLoads], semi_span: float
+        self, loads_on: Callable[[ElasticShape | None], AeroLoads], wing: Planform
     ) -> CoupledSolution:
         """The loads `loads_on` gives for the current shape, and the beam's answer to them, repeated
         from the shape it answers until the two agree to tolerance (the rigid wing: once)."""
         if self.structure.rigid:
-            return CoupledSolution(loads_on(None), None, 1, True)
+            return CoupledSolution(loads_on(None), None, None, 1, True)
         for iteration in range(1, self.settings.max_iterations + 1):  # noqa: B007 (the count is returned)
-            loads = loads_on(self.shape(semi_span))
-            response, converged = self.update(loads, semi_span)
+            loads = loads_on(self.shape(wing))
+            response, converged = self.update(loads, wing)
             if converged:
                 break
-        return CoupledSolution(loads, response, iteration, converged)
+        answer = self._as_shape(self._beam, wing.spar_sweep, response.deflection, response.twist)
+        return CoupledSolution(loads, response, answer, iteration, converged)
 
 
 def wake_settings(scenario: Scenario) -> WakeSettings:
@@ -155,7 +186,7 @@ class CoupledAero:
             lattice.span_spacing,
             lattice.chord_spacing,
             True,
-            lattice.core_radius,
+            lattice.core_size,
             lattice.elastic_geometry,
         )
         self.scenario = scenario
@@ -185,14 +216,14 @@ class CoupledAero:
         if not self.free_wake:
             solution = self.wing.iterate(
                 lambda shape: self._solver.trim(airspeed, flight.air_density, flight.weight, shape),
-                0.5 * span,
+                self._solver.planform,
             )
         else:
-            solution = self._free_wake_step(0.5 * span, airspeed)
+            solution = self._free_wake_step(airspeed)
         self.unconverged_steps += not solution.converged
         return solution
 
-    def _free_wake_step(self, semi_span: float, airspeed: float) -> CoupledSolution:
+    def _free_wake_step(self, airspeed: float) -> CoupledSolution:
         """Trials of the step on successive shapes, the wake held, until the beam's response to a
         trial's loads is within tolerance of the shape tried; that trial is flown."""
         flight, solver = self.scenario.flight, self._solver
@@ -205,7 +236,7 @@ class CoupledAero:
             return trials[-1].loads
 
         self.wing.extrapolate()
-        solution = self.wing.iterate(fly, semi_span)
+        solution = self.wing.iterate(fly, solver.planform)
         solver.commit(trials[-1])
         return solution
 

@@ -146,6 +146,17 @@ class CantileverBeam:
         banded[:, n:] /= scale**2
         return CantileverBeam(self.y * scale, banded)
 
+    def solve_forces(self, forces: np.ndarray, torques: np.ndarray) -> BeamResponse:
+        """The response to generalised nodal forces (N) and torques (N m), e.g. work-equivalent
+        loads (`hat_integrals`); the root entries go straight into the clamp.
+
+        Each finite-difference node equation is the equilibrium of its tributary length (h inside,
+        h / 2 at the free tip), so nodal force F_i is the line load F_i / tributary there; the
+        discrete root moment is then exactly sum F_i y_i and the root force sum F_i.
+        """
+        share = tributary_lengths(self.y)
+        return self.solve(np.asarray(forces) / share, np.asarray(torques) / share)
+
     def solve(self, line_load: np.ndarray, torque_per_span: np.ndarray) -> BeamResponse:
         """Deflection, slope and twist at the nodes for the nodal upward line load q (N/m) and
         nose-up torque per span m (N m/m)."""
@@ -156,13 +167,7 @@ class CantileverBeam:
         solution = scipy.linalg.solve_banded((2, 2), self.banded, rhs, check_finite=False)
         w = np.concatenate([[0.0], solution[:n]])
         phi = np.concatenate([[0.0], solution[n:]])
-        # Central differences with the ghost nodes w[-1] = w[1] and w[N+1] = 2 w[N] - w[N-1].
-        h = self.y[1] - self.y[0]
-        slope = np.empty_like(w)
-        slope[0] = 0.0
-        slope[1:-1] = (w[2:] - w[:-2]) / (2.0 * h)
-        slope[-1] = (w[-1] - w[-2]) / h
-        return BeamResponse(self.y, w, slope, phi)
+        return BeamResponse(self.y, w, nodal_slope(self.y, w), phi)
 
 
 def _bending_operator(ei: np.ndarray, h: float) -> np.ndarray:
@@ -201,3 +206,55 @@ def _torsion_operator(gj: np.ndarray, h: float) -> np.ndarray:
     lower[-1] = 2.0 * half[-1]
     operator = scipy.sparse.diags([lower, main, upper], [-1, 0, 1]) / h**2
     return _to_banded(operator.tocsr(), 1, 1)
+
+
+def nodal_slope(y: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """w' at the nodes of a uniform grid: central differences with the ghost nodes w[-1] = w[1]
+    (clamped root) and w[N+1] = 2 w[N] - w[N-1] (zero tip moment)."""
+    h = y[1] - y[0]
+    slope = np.empty_like(w)
+    slope[0] = 0.0
+    slope[1:-1] = (w[2:] - w[:-2]) / (2.0 * h)
+    slope[-1] = (w[-1] - w[-2]) / h
+    return slope
+
+
+def tributary_lengths(y: np.ndarray) -> np.ndarray:
+    """Length each node of a grid stands for: half of each neighbouring element (h/2 at the ends)."""
+    share = np.zeros_like(y, dtype=float)
+    h = np.diff(y)
+    share[:-1] += 0.5 * h
+    share[1:] += 0.5 * h
+    return share
+
+
+def hat_values(nodes: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """N_i(points) of the piecewise-linear hat functions on `nodes`, shape (points, nodes)."""
+    return np.stack([np.interp(points, nodes, np.eye(nodes.size)[i]) for i in range(nodes.size)], 1)
+
+
+def hat_integrals(nodes: np.ndarray, edges: np.ndarray) -> np.ndarray:
+    """W[i, j] = integral of the hat function N_i over [edges[j], edges[j+1]], shape (nodes, strips).
+
+    For a load constant on each strip, F = W q are its work-equivalent nodal forces: the hats sum
+    to one and reproduce y, so sum F = integral q dy and sum F_i y_i = integral q y dy exactly.
+    """
+    antiderivative = _hat_antiderivative(nodes, np.clip(edges, nodes[0], nodes[-1]))
+    return np.diff(antiderivative, axis=0).T
+
+
+def _hat_antiderivative(nodes: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """A[p, i] = integral from nodes[0] to points[p] of N_i, exact (piecewise quadratic)."""
+    h = np.diff(nodes)
+    element = np.clip(np.searchsorted(nodes, points, side="right") - 1, 0, h.size - 1)
+    t = (points - nodes[element]) / h[element]
+    whole = np.zeros((nodes.size, nodes.size))  # whole[k, i]: integral of N_i up to node k
+    for k in range(1, nodes.size):
+        whole[k] = whole[k - 1]
+        whole[k, k - 1] += 0.5 * h[k - 1]
+        whole[k, k] += 0.5 * h[k - 1]
+    result = whole[element].copy()
+    rows = np.arange(points.size)
+    result[rows, element] += h[element] * (t - 0.5 * t * t)
+    result[rows, element + 1] += h[element] * 0.5 * t * t
+    return result

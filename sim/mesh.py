@@ -21,10 +21,13 @@ from aerolang.sim.camber import camber_line, camber_slope
 from aerolang.sim.loads import ElasticShape
 from aerolang.sim.planform import Planform
 
-SPACINGS = ("cosine", "uniform")
+SPACINGS = ("cosine", "cosine_tips_root", "uniform")
+CHORD_SPACINGS = ("cosine", "uniform")
 ELASTIC_GEOMETRIES = ("exact", "linearised")
 NORMALS = ("camber_slope", "panel")
 SPAN_CONTROLS = ("lan", "middle")
+WAKE_LEGS = ("planar", "freestream")
+FORCES = ("freestream", "local")
 SHAPE_SPAN_TOLERANCE = 0.01
 """Relative mismatch allowed between the elastic shape's last station and the semi-span."""
 
@@ -35,11 +38,17 @@ class LatticeSettings:
 
     n_span         spanwise panels on the whole wing (even; the half-wing model uses n_span / 2)
     n_chord        chordwise panels
-    span_spacing   "cosine" (panels cluster at the tips and the root, as full-span cosine spacing)
-                   or "uniform"
+    span_spacing   "cosine": full-span cosine spacing, clustered at the tips only (per half wing
+                   the sine law y = s sin(pi k / 2n)); "cosine_tips_root": cosine spacing on each
+                   half wing, clustered at the tip and at the root, y = s (1 - cos(pi k / n)) / 2
+                   (the peers' per-section "cosine"); "uniform"
     chord_spacing  "cosine" (cluster at leading and trailing edge) or "uniform"
     symmetric      model the starboard half and its mirror image (True) or the whole wing (False)
-    core_radius    vortex core radius r_c [m] of the Scully (Vatistas n = 1) regularisation
+    core_size      vortex core radius of the Scully (Vatistas n = 1) regularisation as a fraction
+                   of the lattice's smallest panel dimension (spanwise width or chordwise length)
+                   [-], in (0, 0.5]: the core only removes the singularity on a filament's own
+                   line, and scaled with the panel it stays as small against every panel as the
+                   mesh is refined (a fixed radius drifts the near-field drag on fine meshes)
     elastic_geometry  "exact": an elastic shape moves the lattice (new influence matrix per shape);
                    "linearised": it turns the control-point normals only, reusing the rigid
                    wing's factorisation (first order in the deflection, much faster)
@@ -48,6 +57,12 @@ class LatticeSettings:
                    kept to compare with them on equal terms)
     span_control   "lan": control points at the cosine mid angle on cosine meshes (default);
                    "middle": at the strip middle (the peers' convention)
+    wake_legs      steady lattice: the trailing legs run to infinity in the chord plane of the
+                   root along +x ("planar", default; the lattice is then independent of alpha) or
+                   along the freestream ("freestream", rebuilt per angle of attack)
+    forces         steady lattice: Kutta-Joukowski on the bound edges with the freestream
+                   ("freestream", default: lift per span rho V Gamma) or with the local velocity,
+                   freestream plus all induced velocities ("local", as the peers compute it)
     """
 
     n_span: int = 20
@@ -55,29 +70,33 @@ class LatticeSettings:
     span_spacing: str = "cosine"
     chord_spacing: str = "uniform"
     symmetric: bool = True
-    core_radius: float = 1.0e-4
+    core_size: float = 0.01
     elastic_geometry: str = "exact"
     normals: str = "camber_slope"
     span_control: str = "lan"
+    wake_legs: str = "planar"
+    forces: str = "freestream"
 
     def __post_init__(self) -> None:
         if not isinstance(self.n_span, int) or self.n_span < 2 or self.n_span % 2:
             raise ValueError(f"lattice.n_span must be an even integer >= 2, got {self.n_span!r}")
         if not isinstance(self.n_chord, int) or self.n_chord < 1:
             raise ValueError(f"lattice.n_chord must be a positive integer, got {self.n_chord!r}")
-        for name in ("span_spacing", "chord_spacing"):
-            if getattr(self, name) not in SPACINGS:
-                raise ValueError(
-                    f"lattice.{name} must be one of {SPACINGS}, got {getattr(self, name)!r}"
-                )
-        if not np.isfinite(self.core_radius) or self.core_radius < 0.0:
+        if isinstance(self.core_size, bool) or not isinstance(self.core_size, (int, float)):
+            raise ValueError(f"lattice.core_size must be a number, got {self.core_size!r}")
+        if not np.isfinite(self.core_size) or not 0.0 < self.core_size <= 0.5:
             raise ValueError(
-                f"lattice.core_radius must be a length >= 0 m, got {self.core_radius!r}"
+                "lattice.core_size must be a fraction of the smallest panel in (0, 0.5] "
+                f"(0 leaves the kernel singular on a filament's own line), got {self.core_size!r}"
             )
         for name, allowed in (
+            ("span_spacing", SPACINGS),
+            ("chord_spacing", CHORD_SPACINGS),
             ("elastic_geometry", ELASTIC_GEOMETRIES),
             ("normals", NORMALS),
             ("span_control", SPAN_CONTROLS),
+            ("wake_legs", WAKE_LEGS),
+            ("forces", FORCES),
         ):
             if getattr(self, name) not in allowed:
                 raise ValueError(
@@ -100,6 +119,8 @@ class Lattice:
     strip_y      spanwise node stations (n_s+1,) of the undeformed lattice [m]
     elastic_axis points of the deformed elastic axis at the strip centres (n_s, 3) [m]
     symmetric    True if the lattice is the starboard half of a mirrored pair
+    core_radius  the Scully core radius of its filaments [m] (settings.core_size x the smallest
+                 panel dimension of the undeformed lattice)
     """
 
     corners: np.ndarray
@@ -109,6 +130,7 @@ class Lattice:
     strip_y: np.ndarray
     elastic_axis: np.ndarray
     symmetric: bool
+    core_radius: float
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -122,15 +144,30 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.stack([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx], axis=-1)
 
 
+def _full_span_stations(settings: LatticeSettings) -> tuple[np.ndarray, np.ndarray]:
+    """Panel edges (n+1,) and Lan control stations (n,) of the whole wing, unit semi-span."""
+    n = settings.n_span
+    if settings.span_spacing == "cosine":
+        t = np.pi * np.arange(n + 1) / n
+        edges = -np.cos(t)
+        control = -np.cos(0.5 * (t[:-1] + t[1:]))
+    elif settings.span_spacing == "cosine_tips_root":
+        t = np.pi * np.arange(n // 2 + 1) / (n // 2)
+        half_edges = 0.5 * (1.0 - np.cos(t))
+        half_control = 0.5 * (1.0 - np.cos(0.5 * (t[:-1] + t[1:])))
+        edges = np.concatenate([-half_edges[::-1], half_edges[1:]])
+        control = np.concatenate([-half_control[::-1], half_control])
+    else:
+        edges = 2.0 * np.arange(n + 1) / n - 1.0
+        control = 0.5 * (edges[:-1] + edges[1:])
+    edges[n // 2] = 0.0
+    return edges, control
+
+
 def spanwise_stations(semi_span: float, settings: LatticeSettings) -> np.ndarray:
     """Panel edge stations y [m]; the half-wing stations equal the starboard half of the full ones."""
+    full = semi_span * _full_span_stations(settings)[0]
     n = settings.n_span
-    k = np.arange(n + 1)
-    if settings.span_spacing == "cosine":
-        full = -semi_span * np.cos(np.pi * k / n)
-    else:
-        full = semi_span * (2.0 * k / n - 1.0)
-    full[n // 2] = 0.0
     return full[n // 2 :] if settings.symmetric else full
 
 
@@ -138,15 +175,14 @@ def spanwise_collocation_fraction(settings: LatticeSettings) -> np.ndarray:
     """Where each strip's control point sits between its edges, as a fraction of the strip width.
 
     With cosine spacing the control points sit at the cosine of the mid angle, y = -s cos((t_k +
-    t_k+1) / 2), not at the arithmetic middle; this is the placement that makes the discrete
-    lattice converge fast (Lan's quasi-vortex-lattice rule, J. Aircraft 11, 1974; James, AIAA J.
-    10, 1972). Uniform spacing uses the middle.
+    t_k+1) / 2) (per half wing for "cosine_tips_root"), not at the arithmetic middle; this is the
+    placement that makes the discrete lattice converge fast (Lan's quasi-vortex-lattice rule, J.
+    Aircraft 11, 1974; James, AIAA J. 10, 1972). Uniform spacing uses the middle.
     """
     n = settings.n_span
-    k = np.arange(n)
-    if settings.span_spacing == "cosine" and settings.span_control == "lan":
-        t = np.pi * k / n
-        fraction = (np.cos(t) - np.cos(t + np.pi / (2 * n))) / (np.cos(t) - np.cos(t + np.pi / n))
+    if settings.span_spacing != "uniform" and settings.span_control == "lan":
+        edges, control = _full_span_stations(settings)
+        fraction = (control - edges[:-1]) / np.diff(edges)
     else:
         fraction = np.full(n, 0.5)
     return fraction[n // 2 :] if settings.symmetric else fraction
@@ -189,7 +225,7 @@ def build_lattice(
     y = template.unit_y * planform.semi_span
     y_abs = np.abs(y)
     chord = planform.chord(y)
-    x_ea = planform.elastic_axis_x
+    x_ea = planform.spar_x(y)
     # x relative to the elastic axis and camber height, (n_c+1, n_s+1)
     dx_ea = template.xc[:, None] * chord - planform.elastic_axis * chord
     z = template.zc[:, None] * chord
@@ -237,10 +273,12 @@ def build_lattice(
     normals /= np.sqrt(np.einsum("...k,...k->...", normals, normals))[..., None]
 
     axis = np.empty((y.size - 1, 3))
-    axis[:, 0] = x_ea
     axis[:, 1] = 0.5 * (y[:-1] + y[1:])
+    axis[:, 0] = planform.spar_x(axis[:, 1])
     axis[:, 2] = w_mid
-    return Lattice(corners, rings, collocation, normals, y, axis, settings.symmetric)
+    smallest = min(float(np.min(np.diff(y))), float(np.min(np.diff(template.xc)) * np.min(chord)))
+    core = settings.core_size * smallest
+    return Lattice(corners, rings, collocation, normals, y, axis, settings.symmetric, core)
 
 
 def elastic_stations(planform: Planform, elastic: ElasticShape) -> np.ndarray:

@@ -5,13 +5,17 @@ chord (0.25 m) and the taper ratio (0.6, tip chord 0.15 m) stay, the span b chan
 S = b * c_mean with c_mean = c_root (1 + taper) / 2 = 0.2 m, as CASE_STUDY.md states.
 
 Axes (body frame, used by the whole aero model): x aft, y starboard, z up, origin at the root
-leading edge. The elastic axis is the straight, unswept line x = elastic_axis * c_root (the beam
-model runs along y), so the leading edge follows x_le(y) = elastic_axis * (c_root - c(y)); the
-quarter-chord line is then swept forward by well under a degree on the case-study wing.
+leading edge. The leading-edge sweep and the spar's chord position are independent: by default
+(`leading_edge_sweep=None`) the leading edge is placed so that the spar, at `elastic_axis` of the
+local chord, is a straight unswept line, x_le(y) = elastic_axis * (c_root - c(y)) (the case-study
+wing, whose quarter-chord line is then swept forward by well under a degree); with a leading-edge
+sweep angle given, x_le = |y| tan(sweep) and the spar follows its chord fraction along whatever
+(swept) straight line that makes on a tapered wing.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,10 +30,14 @@ class Planform:
     span          full tip-to-tip span b [m]
     root_chord    chord at the plane of symmetry [m]
     taper         tip chord / root chord [-] (kind "tapered"; 1.0 is rectangular)
-    elastic_axis  chordwise position of the (straight) elastic axis, fraction of the local chord
+    elastic_axis  chordwise position of the spar (elastic axis), fraction of the local chord
                   from the leading edge [-]; moments in AeroLoads are taken about it
     kind          "tapered" (linear chord law) or "elliptic" (c = c_root sqrt(1 - (2y/b)^2),
                   used to validate the lattice against elliptic-wing theory)
+    leading_edge_sweep  angle of the leading edge [rad], aft positive; None (default): the leading
+                  edge that makes the spar line unswept. A tapered wing's spar is then the straight
+                  line through its chord fraction (see `spar_sweep`); an elliptic wing's would be
+                  curved, so it takes None only.
     """
 
     span: float
@@ -37,6 +45,7 @@ class Planform:
     taper: float = 0.6
     elastic_axis: float = 0.30
     kind: str = "tapered"
+    leading_edge_sweep: float | None = None
 
     def __post_init__(self) -> None:
         for name in ("span", "root_chord"):
@@ -51,6 +60,17 @@ class Planform:
             )
         if self.kind not in PLANFORM_KINDS:
             raise ValueError(f"planform.kind must be one of {PLANFORM_KINDS}, got {self.kind!r}")
+        sweep = self.leading_edge_sweep
+        if sweep is not None:
+            if not np.isfinite(sweep) or abs(sweep) >= math.radians(60.0):
+                raise ValueError(
+                    f"planform.leading_edge_sweep must be within +-60 deg (radians), got {sweep!r}"
+                )
+            if self.kind == "elliptic":
+                raise ValueError(
+                    "planform.leading_edge_sweep: an elliptic wing's spar would be curved; "
+                    "give None (the unswept spar line)"
+                )
 
     @property
     def semi_span(self) -> float:
@@ -68,12 +88,27 @@ class Planform:
         return self.root_chord * (1.0 - (1.0 - self.taper) * eta)
 
     def leading_edge_x(self, y: np.ndarray | float) -> np.ndarray:
-        """x of the leading edge [m]; the elastic axis is the straight line x = elastic_axis * c_root."""
-        return self.elastic_axis * (self.root_chord - self.chord(y))
+        """x of the leading edge [m] at spanwise station y."""
+        if self.leading_edge_sweep is None:
+            return self.elastic_axis * (self.root_chord - self.chord(y))
+        return np.abs(np.asarray(y, dtype=float)) * math.tan(self.leading_edge_sweep)
+
+    def spar_x(self, y: np.ndarray | float) -> np.ndarray:
+        """x of the spar (elastic axis) [m] at spanwise station y: its chord fraction."""
+        return self.leading_edge_x(y) + self.elastic_axis * self.chord(y)
 
     @property
-    def elastic_axis_x(self) -> float:
-        return self.elastic_axis * self.root_chord
+    def spar_sweep(self) -> float:
+        """Sweep angle of the straight spar line [rad], aft positive (0 by default)."""
+        if self.leading_edge_sweep is None:
+            return 0.0
+        rise = float(self.spar_x(self.semi_span) - self.spar_x(0.0))
+        return math.atan2(rise, self.semi_span)
+
+    @property
+    def spar_length(self) -> float:
+        """Length of the half-wing spar along its own line, root to tip [m]."""
+        return self.semi_span / math.cos(self.spar_sweep)
 
     @property
     def area(self) -> float:

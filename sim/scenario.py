@@ -403,10 +403,21 @@ class LatticeConfig(_Section):
     SECTION = "lattice"
     n_span: int = integer(20, "spanwise panels on the whole wing (even)", low=2)
     n_chord: int = integer(4, "chordwise panels", low=1)
-    span_spacing: str = choice("cosine", SPACINGS, "spanwise panel spacing")
+    span_spacing: str = choice(
+        "cosine",
+        ("cosine", "cosine_tips_root", "uniform"),
+        "spanwise panel spacing: cosine (full-span cosine, clustered at the tips), "
+        "cosine_tips_root (cosine per half wing, at tip and root) or uniform",
+    )
     chord_spacing: str = choice("uniform", SPACINGS, "chordwise panel spacing")
-    core_radius: float = quantity(
-        1e-4, "m", "vortex core radius of the regularised Biot-Savart kernel", low=0.0
+    core_size: float = quantity(
+        0.01,
+        "1",
+        "vortex core radius of the regularised Biot-Savart kernel, as a fraction of the "
+        "smallest panel dimension",
+        low=0.0,
+        low_open=True,
+        high=0.5,
     )
     elastic_geometry: str = choice(
         "exact",

@@ -141,7 +141,6 @@ class FreeWakeUVLM:
                 found = assemble_wing_system(
                     build_lattice(self.planform, self.eta, self.settings, elastic),
                     spanwise_collocation_fraction(self.settings),
-                    self.settings.core_radius,
                 )
             self._systems[key] = found
             if len(self._systems) > CACHE_SIZE:
@@ -293,7 +292,7 @@ class _Stage:
         points = np.concatenate([lattice.collocation.reshape(-1, 3), system.bound_points])
         # the wake's newest edge lies on the wing's trailing-edge ring edge: both take the wing's
         # core at wing points so that they cancel in steady flow
-        wake_velocity = self.wake_velocity_at(points, model.settings.core_radius)
+        wake_velocity = self.wake_velocity_at(points, lattice.core_radius)
         self.wake_at_control = wake_velocity[:n_p]
         self.wake_at_bound = wake_velocity[n_p:]
         self.wake_wash = np.einsum("pk,pk->p", self.wake_at_control, system.normals)
@@ -393,7 +392,8 @@ class _Stage:
         return loads, gamma
 
 
-def assemble_wing_system(lattice: Lattice, fraction: np.ndarray, core_radius: float) -> WingSystem:
+def assemble_wing_system(lattice: Lattice, fraction: np.ndarray) -> WingSystem:
+    core_radius = lattice.core_radius
     n_c, n_s = lattice.shape
     n_p = n_c * n_s
     rings = lattice.rings

@@ -28,6 +28,7 @@ from aerolang.sim.mesh import (
     Lattice,
     LatticeSettings,
     build_lattice,
+    cross,
     linearised_normals,
     spanwise_collocation_fraction,
 )
@@ -60,6 +61,9 @@ class SteadySystem:
     near_z: np.ndarray
     moment_x: np.ndarray  # (n_c, n_s): nose-up moment arm factors of rho V Gamma_b
     moment_z: np.ndarray
+    bound_velocity: (
+        np.ndarray
+    )  # (n_p, n_p, 3): velocity at each bound point per unit ring circulation
     reduced: ReducedLoads
 
 
@@ -113,7 +117,8 @@ class SteadyVLM:
 
     solve(V, alpha, rho, elastic) gives the loads at a geometric angle of attack; trim(V, rho, lift,
     elastic) finds the angle of attack at which the wing carries a required lift (level flight).
-    Systems are cached by elastic shape, so repeated solves of one geometry cost a few products.
+    Systems are cached by elastic shape (and, with freestream-aligned wake legs, by the angle of
+    attack), so repeated solves of one geometry cost a few products.
     """
 
     def __init__(self, planform: Planform, eta: float, settings: LatticeSettings | None = None):
@@ -121,19 +126,21 @@ class SteadyVLM:
         self.planform = planform
         self.eta = float(eta)
         self.settings = settings or LatticeSettings()
-        self._systems: OrderedDict[bytes | None, SteadySystem] = OrderedDict()
+        self._systems: OrderedDict[tuple, SteadySystem] = OrderedDict()
 
-    def system(self, elastic: ElasticShape | None = None) -> SteadySystem:
-        key = None if elastic is None else elastic.key()
+    def system(self, elastic: ElasticShape | None = None, alpha: float = 0.0) -> SteadySystem:
+        """The lattice system of a shape; with `wake_legs = "freestream"` its legs along alpha."""
+        freestream_legs = self.settings.wake_legs == "freestream"
+        key = (None if elastic is None else elastic.key(), float(alpha) if freestream_legs else 0.0)
         found = self._systems.get(key)
         if found is None:
             if elastic is not None and self.settings.elastic_geometry == "linearised":
-                found = linearised_system(self.system(None), self.planform, elastic)
+                found = linearised_system(self.system(None, alpha), self.planform, elastic)
             else:
                 found = assemble_steady_system(
                     build_lattice(self.planform, self.eta, self.settings, elastic),
                     spanwise_collocation_fraction(self.settings),
-                    self.settings.core_radius,
+                    np.array([np.cos(alpha), 0.0, np.sin(alpha)]) if freestream_legs else X_AXIS,
                 )
             self._systems[key] = found
             if len(self._systems) > CACHE_SIZE:
@@ -146,17 +153,45 @@ class SteadyVLM:
         self, V: float, alpha: float, rho: float, elastic: ElasticShape | None = None
     ) -> AeroLoads:
         check_flow(V, alpha, rho)
-        return steady_loads(self.system(elastic), self.planform, V, alpha, rho)
+        return self._loads(self.system(elastic, alpha), V, alpha, rho)
+
+    def _loads(self, system: SteadySystem, V: float, alpha: float, rho: float) -> AeroLoads:
+        if self.settings.forces == "local":
+            return local_velocity_loads(system, self.planform, V, alpha, rho)
+        return steady_loads(system, self.planform, V, alpha, rho)
 
     def trim(
         self, V: float, rho: float, lift: float, elastic: ElasticShape | None = None
     ) -> AeroLoads:
-        """Loads at the angle of attack (nearest zero) where the whole wing's lift equals `lift` [N]."""
+        """Loads at the angle of attack (nearest zero) where the whole wing's lift equals `lift` [N].
+
+        Planar legs and freestream forces: in closed form. Freestream-aligned legs move the lattice
+        with alpha and local-velocity forces add a term quadratic in the circulation, so these
+        iterate from the closed-form angle (fixed point on the legs' direction, secant on the
+        lift) until the lift is within 1e-10 of `lift`.
+        """
         check_flow(V, 0.0, rho)
         if not np.isfinite(lift):
             raise ValueError(f"required lift must be finite in N, got {lift!r}")
-        system = self.system(elastic)
-        # lift = rho V^2 (cos a * lx + sin a * lz) = rho V^2 R cos(a - phase)
+        alpha = self._closed_form_trim(self.system(elastic, 0.0), V, rho, lift)
+        if self.settings.wake_legs == "planar" and self.settings.forces == "freestream":
+            return steady_loads(self.system(elastic), self.planform, V, alpha, rho)
+        tolerance = 1e-10 * max(abs(lift), 1e-9)
+        for _ in range(30):
+            system = self.system(elastic, alpha)
+            if self.settings.forces == "local":
+                loads = self._secant_trim(system, V, rho, lift, alpha, tolerance)
+            else:
+                loads = steady_loads(
+                    system, self.planform, V, self._closed_form_trim(system, V, rho, lift), rho
+                )
+            if self.settings.wake_legs == "planar" or abs(loads.alpha - alpha) <= 1e-12:
+                return loads
+            alpha = loads.alpha
+        raise ArithmeticError(f"steady trim to lift {lift:.6g} N did not converge")
+
+    def _closed_form_trim(self, system: SteadySystem, V: float, rho: float, lift: float) -> float:
+        """Freestream Kutta-Joukowski on this system: lift = rho V^2 R cos(a - phase)."""
         lx, lz = (
             system.reduced.strip_x @ system.strip_width,
             system.reduced.strip_z @ system.strip_width,
@@ -168,16 +203,42 @@ class SteadyVLM:
             raise ValueError(
                 f"lift {lift:.3g} N needs an angle of attack beyond 30 deg at V = {V:.3g} m/s"
             )
-        return steady_loads(system, self.planform, V, float(alpha), rho)
+        return float(alpha)
+
+    def _secant_trim(
+        self,
+        system: SteadySystem,
+        V: float,
+        rho: float,
+        lift: float,
+        alpha: float,
+        tolerance: float,
+    ) -> AeroLoads:
+        a0, l0 = alpha, local_velocity_loads(system, self.planform, V, alpha, rho)
+        if abs(l0.lift - lift) <= tolerance:
+            return l0
+        a1 = a0 + 1e-3
+        l1 = local_velocity_loads(system, self.planform, V, a1, rho)
+        for _ in range(30):
+            if abs(l1.lift - lift) <= tolerance:
+                return l1
+            a0, a1 = a1, a1 + (lift - l1.lift) * (a1 - a0) / (l1.lift - l0.lift)
+            if not abs(a1) <= MAX_ALPHA:
+                raise ValueError(
+                    f"lift {lift:.3g} N needs an angle of attack beyond 30 deg at V = {V:.3g} m/s"
+                )
+            l0, l1 = l1, local_velocity_loads(system, self.planform, V, a1, rho)
+        raise ArithmeticError(f"steady trim to lift {lift:.6g} N did not converge")
 
     def _halves(self) -> float:
         return 2.0 if self.settings.symmetric else 1.0
 
 
 def assemble_steady_system(
-    lattice: Lattice, fraction: np.ndarray, core_radius: float
+    lattice: Lattice, fraction: np.ndarray, wake_direction: np.ndarray = X_AXIS
 ) -> SteadySystem:
     n_c, n_s = lattice.shape
+    core_radius = lattice.core_radius
     symmetric = lattice.symmetric
     points = lattice.collocation.reshape(-1, 3)
     normals = lattice.normals.reshape(-1, 3)
@@ -187,7 +248,7 @@ def assemble_steady_system(
     n_panels = n_c * n_s
     # one kernel pass for the control points and the bound-edge points of the drag check
     velocity = ring_lattice_velocity(
-        np.concatenate([points, on_bound]), lattice.rings, core_radius, symmetric, X_AXIS
+        np.concatenate([points, on_bound]), lattice.rings, core_radius, symmetric, wake_direction
     ).reshape(2 * n_panels, n_panels, 3)
     matrix = np.einsum("pqk,pk->pq", velocity[:n_panels], normals)
     rhs = -np.column_stack([normals @ X_AXIS, normals @ Z_AXIS])
@@ -211,6 +272,7 @@ def assemble_steady_system(
         near_z,
         moment_x,
         moment_z,
+        velocity[n_panels:],
         reduce_loads(gamma_x, gamma_z, trefftz, near_x, near_z, moment_x, moment_z),
     )
 
@@ -343,4 +405,43 @@ def steady_loads(
         elastic_axis=planform.elastic_axis,
         drag_method="trefftz",
         CDi_near_field=float(halves * near_drag / (dynamic_pressure * area)),
+    )
+
+
+def local_velocity_loads(
+    system: SteadySystem, planform: Planform, V: float, alpha: float, rho: float
+) -> AeroLoads:
+    """Kutta-Joukowski on every bound edge with the local velocity, dF = rho Gamma_b (V + v) x dl,
+    v induced by all rings and their wake at the edge's spanwise control station (the peers'
+    force); lift, moment and the near-field drag from these forces, the Trefftz drag as before."""
+    base = steady_loads(system, planform, V, alpha, rho)
+    lattice = system.lattice
+    n_c, n_s = lattice.shape
+    ca, sa = np.cos(alpha), np.sin(alpha)
+    gamma = V * (ca * system.gamma_x + sa * system.gamma_z)
+    bound = bound_circulation(gamma).ravel()
+    rings = lattice.rings
+    edges = (rings[:-1, 1:] - rings[:-1, :-1]).reshape(-1, 3)
+    local = V * np.array([ca, 0.0, sa]) + np.einsum(
+        "pqk,q->pk", system.bound_velocity, gamma.ravel()
+    )
+    force = (rho * bound[:, None] * cross(local, edges)).reshape(n_c, n_s, 3)
+    lift_strip = (force @ np.array([-sa, 0.0, ca])).sum(axis=0)
+    drag_strip = (force @ np.array([ca, 0.0, sa])).sum(axis=0)
+    arm = 0.5 * (rings[:-1, 1:] + rings[:-1, :-1]) - lattice.elastic_axis[None, :, :]
+    moment_strip = (arm[..., 2] * force[..., 0] - arm[..., 0] * force[..., 2]).sum(axis=0)
+    halves = 2.0 if lattice.symmetric else 1.0
+    width = system.strip_width
+    lift = halves * float(lift_strip.sum())
+    dynamic_pressure = 0.5 * rho * V * V
+    starboard = slice(None) if lattice.symmetric else slice(n_s // 2, None)
+    lift_per_span = (lift_strip / width)[starboard]
+    return dataclasses.replace(
+        base,
+        CL=lift / (dynamic_pressure * base.area),
+        lift=lift,
+        lift_per_span=lift_per_span,
+        moment_per_span=(moment_strip / width)[starboard],
+        cl_local=lift_per_span / (dynamic_pressure * base.chord),
+        CDi_near_field=halves * float(drag_strip.sum()) / (dynamic_pressure * base.area),
     )

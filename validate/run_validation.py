@@ -66,7 +66,7 @@ def ours_aeroelastic(eta: float, rigid: bool, n_span: int = g.N_SPAN) -> dict:
         AeroelasticConfig(deflection_tolerance=1e-10, twist_tolerance=1e-10, max_iterations=200),
     )
     alpha = np.radians(g.ALPHA_DEG)
-    solution = wing.iterate(lambda shape: solver.solve(g.V, alpha, g.RHO, shape), 0.5 * g.SPAN)
+    solution = wing.iterate(lambda shape: solver.solve(g.V, alpha, g.RHO, shape), solver.planform)
     if not solution.converged:
         raise SystemExit("the aeroelastic iteration did not converge")
     return {

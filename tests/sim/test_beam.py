@@ -2,7 +2,8 @@
 
 import numpy as np
 import pytest
-from aerolang.sim.beam import CantileverBeam, TubeSpar
+from aerolang.sim.beam import CantileverBeam, TubeSpar, hat_values
+from aerolang.sim.scenario import StructureConfig
 from scipy.integrate import quad
 
 LENGTH = 0.45  # m, a semi-span of the case-study wing
@@ -52,18 +53,34 @@ def _tapered_ei(y):
     return EI * (1.0 - 0.5 * y / LENGTH)
 
 
+def work_equivalent(beam: CantileverBeam, load) -> np.ndarray:
+    """F_i = integral of load * N_i over the hat function's support (quadrature)."""
+    y, forces = beam.y, np.zeros(beam.y.size)
+    for i in range(y.size):
+        lo, hi = y[max(i - 1, 0)], y[min(i + 1, y.size - 1)]
+        forces[i] = quad(lambda t, i=i: load(t) * hat_values(y, np.array([t]))[0, i], lo, hi)[0]
+    return forces
+
+
+N_DEFAULT = StructureConfig().n_elements
+
+
 def test_nonuniform_load_and_stiffness_against_numerical_integration():
-    """Elliptic load on a spar whose EI halves towards the tip vs double quadrature of M / EI."""
-    beam = CantileverBeam.create(LENGTH, 64, _tapered_ei(np.linspace(0, LENGTH, 65)), GJ)
-    w = beam.solve(_elliptic(beam.y), np.zeros(beam.y.size)).deflection
+    """Elliptic load on a spar whose EI halves towards the tip vs double quadrature of M / EI, at
+    the simulator's default element count, with the work-equivalent nodal loads the coupling uses
+    (sampling the load at the nodes instead is 0.70 % off at the tip: its slope is infinite
+    there)."""
+    n = N_DEFAULT
+    beam = CantileverBeam.create(LENGTH, n, _tapered_ei(np.linspace(0, LENGTH, n + 1)), GJ)
+    w = beam.solve_forces(work_equivalent(beam, _elliptic), np.zeros(n + 1)).deflection
 
     def moment(s):  # bending moment at s from the load outboard of it
         return quad(lambda t: _elliptic(t) * (t - s), s, LENGTH)[0]
 
     def deflection(y):  # w(y) = integral_0^y M(s) (y - s) / EI(s) ds
-        return quad(lambda s: moment(s) * (y - s) / _tapered_ei(s), 0.0, y)[0]
+        return quad(lambda s: moment(s) * (y - s) / _tapered_ei(s), 0.0, y, limit=200)[0]
 
-    for station in (16, 32, 48, 64):
+    for station in (n // 4, n // 2, 3 * n // 4, n):
         reference = deflection(beam.y[station])
         assert w[station] == pytest.approx(reference, rel=5e-3), station
 
@@ -77,13 +94,14 @@ def test_nonuniform_torque_against_numerical_integration():
     def gj(y):
         return GJ * (1.0 - 0.4 * y / LENGTH)
 
-    beam = CantileverBeam.create(LENGTH, 64, EI, gj(np.linspace(0, LENGTH, 65)))
-    phi = beam.solve(np.zeros(beam.y.size), torque(beam.y)).twist
+    n = N_DEFAULT
+    beam = CantileverBeam.create(LENGTH, n, EI, gj(np.linspace(0, LENGTH, n + 1)))
+    phi = beam.solve_forces(np.zeros(beam.y.size), work_equivalent(beam, torque)).twist
 
     def carried(s):
         return quad(torque, s, LENGTH)[0]
 
-    for station in (16, 32, 64):
+    for station in (n // 4, n // 2, n):
         reference = quad(lambda s: carried(s) / gj(s), 0.0, beam.y[station])[0]
         assert phi[station] == pytest.approx(reference, rel=5e-3), station
 

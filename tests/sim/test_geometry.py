@@ -10,7 +10,12 @@ from aerolang.sim.camber import (
     zero_lift_angle,
 )
 from aerolang.sim.loads import ElasticShape
-from aerolang.sim.mesh import LatticeSettings, build_lattice, spanwise_stations
+from aerolang.sim.mesh import (
+    LatticeSettings,
+    build_lattice,
+    spanwise_collocation_fraction,
+    spanwise_stations,
+)
 from aerolang.sim.planform import Planform
 
 
@@ -28,7 +33,29 @@ def test_elastic_axis_is_straight_and_at_its_chord_fraction():
     wing = Planform(0.8, elastic_axis=0.35)
     y = np.linspace(0.0, 0.4, 7)
     axis = wing.leading_edge_x(y) + 0.35 * wing.chord(y)
-    assert np.allclose(axis, wing.elastic_axis_x)
+    assert np.allclose(axis, wing.spar_x(0.0))
+    assert np.allclose(wing.spar_x(y), axis)
+    assert wing.spar_sweep == 0.0 and wing.spar_length == pytest.approx(0.4)
+
+
+def test_leading_edge_sweep_and_spar_position_are_independent():
+    # An unswept leading edge with the spar at 35 % chord of a tapered wing: the spar line is
+    # straight and swept forward by atan(0.35 (c_tip - c_root) / s).
+    wing = Planform(0.8, elastic_axis=0.35, leading_edge_sweep=0.0)
+    y = np.linspace(0.0, 0.4, 9)
+    assert np.allclose(wing.leading_edge_x(y), 0.0)
+    assert np.allclose(wing.spar_x(y), 0.35 * wing.chord(y))
+    sweep = np.arctan(0.35 * (0.15 - 0.25) / 0.4)
+    assert wing.spar_sweep == pytest.approx(sweep)
+    assert wing.spar_length == pytest.approx(0.4 / np.cos(sweep))
+    # the same spar chord fraction under a 20 deg leading edge
+    swept = Planform(0.8, elastic_axis=0.35, leading_edge_sweep=np.radians(20.0))
+    assert np.allclose(swept.leading_edge_x(-y), y * np.tan(np.radians(20.0)))
+    assert swept.spar_sweep == pytest.approx(np.arctan(np.tan(np.radians(20.0)) - 0.0875))
+    # the lattice's elastic axis follows the spar line
+    lattice = build_lattice(wing, 0.18, LatticeSettings())
+    assert np.allclose(lattice.elastic_axis[:, 0], wing.spar_x(lattice.elastic_axis[:, 1]))
+    assert np.allclose(lattice.corners[0, :, 0], 0.0)
 
 
 def test_mean_aerodynamic_chord_matches_its_integral():
@@ -46,6 +73,8 @@ def test_mean_aerodynamic_chord_matches_its_integral():
         ("taper", {"span": 0.8, "taper": 1.5}),
         ("elastic_axis", {"span": 0.8, "elastic_axis": 1.2}),
         ("kind", {"span": 0.8, "kind": "delta"}),
+        ("leading_edge_sweep", {"span": 0.8, "leading_edge_sweep": 1.2}),
+        ("leading_edge_sweep", {"span": 0.8, "kind": "elliptic", "leading_edge_sweep": 0.0}),
     ],
 )
 def test_bad_planform_is_rejected_naming_the_field(field, kwargs):
@@ -133,9 +162,38 @@ def test_elastic_shape_must_span_the_wing():
         ("n_span", {"n_span": 7}),
         ("n_chord", {"n_chord": 0}),
         ("span_spacing", {"span_spacing": "sine"}),
-        ("core_radius", {"core_radius": -1.0}),
+        ("core_size", {"core_size": -1.0}),
+        ("core_size", {"core_size": 0.0}),
+        ("core_size", {"core_size": float("nan")}),
+        ("wake_legs", {"wake_legs": "curved"}),
+        ("forces", {"forces": "bernoulli"}),
     ],
 )
 def test_bad_lattice_settings_are_rejected(field, kwargs):
     with pytest.raises(ValueError, match=f"lattice.{field}"):
         LatticeSettings(**kwargs)
+
+
+def test_cosine_spacings_cluster_at_the_tips_only_or_at_tips_and_root():
+    tips = spanwise_stations(1.0, LatticeSettings(n_span=20))
+    both = spanwise_stations(1.0, LatticeSettings(n_span=20, span_spacing="cosine_tips_root"))
+    k = np.arange(11) / 10
+    assert np.allclose(tips, np.sin(0.5 * np.pi * k))  # full-span cosine: sine per half wing
+    assert np.allclose(both, 0.5 * (1.0 - np.cos(np.pi * k)))  # cosine per half wing
+    width_tips, width_both = np.diff(tips), np.diff(both)
+    assert width_tips[0] == width_tips.max() and width_tips[-1] == width_tips.min()
+    assert width_both[0] == pytest.approx(width_both[-1]) and width_both[0] < width_both[5] / 5
+    # the full wing is the mirror of the half wing, control points too
+    full = LatticeSettings(n_span=20, span_spacing="cosine_tips_root", symmetric=False)
+    stations = spanwise_stations(1.0, full)
+    assert np.allclose(stations[10:], both) and np.allclose(stations[:11], -both[::-1])
+    fraction = spanwise_collocation_fraction(full)
+    assert np.allclose(fraction[10:], 1.0 - fraction[:10][::-1])
+
+
+def test_core_radius_scales_with_the_smallest_panel():
+    for n_span, spacing in ((20, "cosine"), (640, "uniform"), (640, "cosine")):
+        settings = LatticeSettings(n_span=n_span, n_chord=1, span_spacing=spacing)
+        lattice = build_lattice(Planform(0.8), 0.18, settings)
+        smallest = np.min(np.diff(lattice.strip_y))
+        assert lattice.core_radius == pytest.approx(0.01 * smallest)

@@ -268,3 +268,50 @@ def test_dense_lu_solves_with_pivoting_and_reports_a_singular_matrix():
     )
     with pytest.raises(ArithmeticError, match="singular"):
         lu_factor(np.zeros((3, 3)))
+
+
+@pytest.mark.parametrize("legs", ["planar", "freestream"])
+@pytest.mark.parametrize("forces", ["freestream", "local"])
+def test_every_wake_model_and_force_rule_trims_to_the_required_lift(legs, forces):
+    settings = LatticeSettings(wake_legs=legs, forces=forces)
+    solver = SteadyVLM(Planform(0.87), 0.196, settings)
+    loads = solver.trim(12.0, 1.225, 12.26)
+    assert loads.lift == pytest.approx(12.26, rel=1e-9)
+    again = solver.solve(12.0, loads.alpha, 1.225)
+    assert again.lift == pytest.approx(12.26, rel=1e-9)
+
+
+def test_local_velocity_lift_is_the_freestream_lift_less_the_tilted_induced_force():
+    """Kutta-Joukowski with the local velocity on a flat wing with a planar wake: the downwash
+    turns each bound force back by the induced angle, so in wind axes the lift loses the body-x
+    force times sin(alpha), D_near tan(alpha) to first order."""
+    alpha = np.radians(10.0)
+    planar = SteadyVLM(Planform(0.8), 0.0, LatticeSettings()).solve(12.0, alpha, 1.225)
+    local = SteadyVLM(Planform(0.8), 0.0, LatticeSettings(forces="local")).solve(12.0, alpha, 1.225)
+    assert local.CL - planar.CL == pytest.approx(-planar.CDi_near_field * np.tan(alpha), rel=0.02)
+    assert local.CDi == planar.CDi  # the Trefftz drag does not depend on the force rule
+
+
+def test_freestream_aligned_legs_differ_from_planar_legs_at_second_order_in_alpha():
+    differences = []
+    for degrees in (2.5, 5.0, 10.0):
+        alpha = np.radians(degrees)
+        cl = [
+            SteadyVLM(Planform(0.8), 0.0, LatticeSettings(wake_legs=legs)).solve(12, alpha, 1.2).CL
+            for legs in ("planar", "freestream")
+        ]
+        differences.append(cl[1] / cl[0] - 1.0)
+    ratios = np.array(differences[1:]) / np.array(differences[:-1])
+    assert np.all((ratios > 3.5) & (ratios < 4.5)), differences  # relative change ~ alpha^2
+    assert 0.0 < differences[-1] < 0.01
+
+
+def test_near_field_drag_does_not_drift_with_the_spanwise_mesh():
+    """The core scales with the panel: at 640 x 1 a fixed 1e-4 m core put the near-field CDi
+    3.4 % above its value on coarse meshes; with the scaled core the ratio to Trefftz holds."""
+    ratios = []
+    for n_span in (20, 640):
+        settings = LatticeSettings(n_span, 1, span_spacing="uniform")
+        loads = SteadyVLM(Planform(0.8), 0.18, settings).solve(12.0, np.radians(5.0), 1.225)
+        ratios.append(loads.CDi_near_field / loads.CDi)
+    assert ratios[1] == pytest.approx(ratios[0], rel=5e-4)
