@@ -16,6 +16,7 @@ from lsprotocol import types
 from pygls.lsp.server import LanguageServer
 
 from aerolang import __version__
+from aerolang.compiler import run_with_deep_stack
 from aerolang.lsp.analysis import DocumentAnalysis
 from aerolang.source import Span
 
@@ -301,5 +302,7 @@ def code_actions(ls: AeroLangServer, params: types.CodeActionParams) -> list[typ
 
 def main() -> int:
     logging.basicConfig(level=logging.WARNING, format="aerolangc lsp: %(message)s")
-    server.start_io()
+    # The whole server runs on one thread with the compiler's deep stack: starting such a thread
+    # for every analysis would cost more than checking a small file.
+    run_with_deep_stack(server.start_io)
     return 0
