@@ -254,6 +254,13 @@ class Return:
 
 
 @dataclass(frozen=True, slots=True)
+class Break:
+    """`BREAK`: leaves the innermost FOR or WHILE."""
+
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
 class ExprStmt:
     call: Call
     span: Span
@@ -280,7 +287,7 @@ class Clause:
     span: Span
 
 
-Stmt = Let | Assign | If | For | While | Return | ExprStmt | Clause
+Stmt = Let | Assign | If | For | While | Return | Break | ExprStmt | Clause
 
 # --- declarations ---------------------------------------------------------------------------
 

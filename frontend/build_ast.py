@@ -5,7 +5,7 @@ from fractions import Fraction
 
 from aerolang.frontend import ast
 from aerolang.frontend.lexing import Token
-from aerolang.frontend.syntax_errors import KEYWORDS, V2_KEYWORDS
+from aerolang.frontend.syntax_errors import KEYWORDS, V2_KEYWORDS, keyword_as_name_message
 
 from aerolang.source import Span
 
@@ -32,14 +32,12 @@ def _ident(tok: Token) -> str:
     if tok.value in V2_KEYWORDS:
         raise SyntaxProblem(
             "E0001",
-            f"'{tok.value}' is a keyword since v2 and cannot be used as a name",
+            keyword_as_name_message(tok.value),
             tok.span,
             f"rename it, e.g. '{tok.value.lower()}_value'",
         )
     if tok.value in KEYWORDS:
-        raise SyntaxProblem(
-            "E0001", f"'{tok.value}' is a reserved keyword and cannot be used as a name", tok.span
-        )
+        raise SyntaxProblem("E0001", keyword_as_name_message(tok.value), tok.span)
     if not UNIT_ONLY_LETTERS.isdisjoint(tok.value):
         raise SyntaxProblem(
             "E0001",
@@ -212,6 +210,9 @@ class AstBuilder:
             else Span(span.line, span.col, span.line, span.col + 6)
         )
         return ast.Return(value, span)
+
+    def break_stmt(self, span):
+        return ast.Break(Span(span.line, span.col, span.line, span.col + len("BREAK")))
 
     def call_stmt(self, span, call):
         if isinstance(call, ast.Cast):  # `F64(x)` on its own line reads as a call

@@ -49,8 +49,17 @@ KEYWORDS = frozenset(
         "RESULT",
     ]
 )
-# Identifiers in v1 (LANGUAGE.md section 13): a v1 program using one is told so.
-V2_KEYWORDS = frozenset(["OLD", "RESULT"])
+# Identifiers in v1, reserved since v2 (docs/language.md section 13): a v1 program that used one as
+# a name is told why it no longer compiles.
+V2_KEYWORDS = frozenset(["OLD", "RESULT", "IMPORT", "ENUM", "TABLE", "BREAK", "FRAME", "V3", "ROT"])
+KEYWORDS = KEYWORDS | V2_KEYWORDS
+
+
+def keyword_as_name_message(word: str) -> str:
+    if word in V2_KEYWORDS:
+        return f"'{word}' is a keyword since v2 and cannot be used as a name"
+    return f"'{word}' is a reserved keyword and cannot be used as a name"
+
 
 _NAMED = {
     "NAME": "a name",
@@ -68,7 +77,7 @@ _NAMED = {
 }
 _EXPRESSION_STARTS = {"NAME", "NUMBER", "LPAR"}
 _UNIT_STARTS = {"NAME", "NUMBER", "LPAR"}
-_STATEMENT_STARTS = {"NAME", "LET", "IF", "FOR", "WHILE", "RETURN"}
+_STATEMENT_STARTS = {"NAME", "LET", "IF", "FOR", "WHILE", "RETURN", "BREAK"}
 _MEMBER_STARTS = {"PARAM", "INPUT", "OUTPUT", "STATE", "INSTANCE", "PROC", "LOOP"}
 # Contract clauses may start a member or a statement; a statement or member says it all.
 _CLAUSE_STARTS = {"REQUIRE", "ENSURE", "INVARIANT", "ASSERT"}
@@ -143,6 +152,10 @@ def _expected_phrase(tables: Tables, expected: set[str], previous: Token | None)
     return words[0] if len(words) == 1 else ", ".join(words[:-1]) + " or " + words[-1]
 
 
+_V2_RENAME = "rename it: it was a name in v1, and is a keyword in v2"
+# Tokens that follow a name but never a statement keyword such as BREAK
+_AFTER_A_NAME = {"EQUAL", "DOT", "LSQB", "LPAR", "COLON", "ADD_OP", "MUL_OP", "CMP_OP", "LT", "GT"}
+
 _MISPLACED_KEYWORD_HELP = {
     "ELIF": "ELIF continues an IF block: IF a ... ELIF b ... ELSE ... END",
     "ELSE": "ELSE continues an IF block: IF a ... ELSE ... END",
@@ -161,12 +174,31 @@ def unexpected_token_message(tables: Tables, err: UnexpectedToken) -> tuple[str,
     if previous is not None and previous.type == "NAME" and previous.value in KEYWORDS:
         # A keyword where the grammar has no use for it is read as a name, and the parser stumbles
         # only on the token after it: the keyword is the mistake.
+        if previous.value in V2_KEYWORDS:
+            return keyword_as_name_message(previous.value), previous.span, _V2_RENAME
         return (
             f"'{previous.value}' cannot stand here",
             previous.span,
             _MISPLACED_KEYWORD_HELP.get(
                 previous.value, f"'{previous.value}' is a reserved keyword"
             ),
+        )
+    if previous is not None and previous.type in V2_KEYWORDS and tok.type in _AFTER_A_NAME:
+        # `BREAK = 1`, `ENUM.x`: a v1 name that is a v2 keyword, read as the keyword
+        return keyword_as_name_message(previous.value), previous.span, _V2_RENAME
+    if (
+        previous is not None
+        and previous.type == "NAME"
+        and previous.value.upper() in KEYWORDS
+        and previous.value != previous.value.upper()
+        and tok.type in ("NAME", "NUMBER", "LPAR")
+    ):
+        # `let x = 1`, `if y > 0`: a lower-case keyword is read as a name, and the parser stumbles
+        # on the token after it
+        return (
+            f"unexpected {_describe_found(tok)} after the name '{previous.value}'",
+            previous.span,
+            f"keywords are upper case: did you mean '{previous.value.upper()}'?",
         )
     message = f"unexpected {_describe_found(tok)}; expected {_expected_phrase(tables, expected, previous)}"
     help_text = None

@@ -47,6 +47,10 @@ class _Frame:
     locals: dict[str, object]
 
 
+class _Broken(Exception):
+    """Unwinds a loop body on BREAK (a control signal, not an error)."""
+
+
 class _Returned(Exception):
     """Unwinds a PROC body on RETURN (a control signal, not an error)."""
 
@@ -251,15 +255,23 @@ class Interpreter:
                         self._block(frame, orelse)
             case nodes.For(var=v, start=a, stop=b, bounds_block=bb, body=body):
                 self._block(frame, bb)
-                for k in range(val(a), val(b)):
-                    frame.locals[v.name] = k
-                    self._block(frame, body)
+                try:
+                    for k in range(val(a), val(b)):
+                        frame.locals[v.name] = k
+                        self._block(frame, body)
+                except _Broken:
+                    pass
             case nodes.While(condition_block=cb, condition=c, body=body):
-                while True:
-                    self._block(frame, cb)
-                    if not val(c):
-                        break
-                    self._block(frame, body)
+                try:
+                    while True:
+                        self._block(frame, cb)
+                        if not val(c):
+                            break
+                        self._block(frame, body)
+                except _Broken:
+                    pass
+            case nodes.Break():
+                raise _Broken
             case nodes.Return(value=v):
                 raise _Returned(None if v is None else val(v))
             case nodes.Assert():

@@ -256,6 +256,13 @@ class Assert:
     span: Span
 
 
+@dataclass(frozen=True, slots=True)
+class Break:
+    """Leaves the innermost For or While (the lowering accepts BREAK only inside one)."""
+
+    span: Span
+
+
 Instr = (
     BinOp
     | UnOp
@@ -273,6 +280,7 @@ Instr = (
     | While
     | Return
     | Assert
+    | Break
 )
 
 # --- declarations -------------------------------------------------------------------------

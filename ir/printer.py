@@ -59,6 +59,8 @@ def instr_lines(i: nodes.Instr, indent: str) -> list[str]:
             return [f"{indent}store {operand(p)}[{operand(x)}] = {operand(v)}"]
         case nodes.Return(value=v):
             return [f"{indent}return" + (f" {operand(v)}" if v is not None else "")]
+        case nodes.Break():
+            return [f"{indent}break"]
         case nodes.Logical(dest=d, op=op, left=a, right_block=rb, right=b):
             return (
                 [f"{indent}{_dest(d)}{op} {operand(a)}, {{"]

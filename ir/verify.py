@@ -41,6 +41,7 @@ class _Verifier:
             result,
         )
         self.defined_temps: set[int] = set()
+        self.loop_depth = 0
 
     def fail(self, instr, why: str):
         raise VerifyError(
@@ -113,6 +114,9 @@ class _Verifier:
                 self.operand(instr, p, locals_, temps)
                 if not isinstance(p.type, (Pool, List)) or p.type.element != v.type:
                     self.fail(instr, "store type differs from the pool element")
+            case nodes.Break():
+                if not self.loop_depth:
+                    self.fail(instr, "break outside a loop")
             case nodes.Return(value=v):
                 if (v is None) != (self.result is None) and v is not None:
                     self.fail(instr, "RETURN value in a body without result")
@@ -142,12 +146,16 @@ class _Verifier:
                     self.operand(instr, op, locals_, scope)
                     if not isinstance(op.type, Int):
                         self.fail(instr, "FOR bound is not I32")
+                self.loop_depth += 1
                 self.block(body, locals_ | {v.name}, scope)
+                self.loop_depth -= 1
             case nodes.While(condition_block=cb, condition=c, body=body):
                 scope = set(temps)
                 self.block_into(cb, locals_, scope)
                 self.operand(instr, c, locals_, scope)
+                self.loop_depth += 1
                 self.block(body, locals_, scope)
+                self.loop_depth -= 1
 
     def block_into(self, block: nodes.Block, locals_: set[str], temps: set[int]) -> None:
         """A block whose temporaries stay visible afterwards (condition and bounds blocks)."""

@@ -30,6 +30,18 @@ def instructions(block: nodes.Block) -> Iterator[nodes.Instr]:
         stack.extend(iter(b.body) for b in reversed(nested_blocks(instr)))
 
 
+def loop_breaks(body: nodes.Block) -> int:
+    """How many BREAKs leave the loop whose body this is (those of nested loops leave those)."""
+    count, stack = 0, [body]
+    while stack:
+        for instr in stack.pop().body:
+            if isinstance(instr, nodes.Break):
+                count += 1
+            elif not isinstance(instr, (nodes.For, nodes.While)):
+                stack.extend(nested_blocks(instr))
+    return count
+
+
 def bodies(component: nodes.Component) -> Iterator[tuple[str, nodes.Block]]:
     """Each PROC and LOOP body of a component, with a name for messages."""
     for p in component.procs:

@@ -3,7 +3,7 @@
 Every expression is generated top-down for a wanted type (precision and unit), so the program is
 well typed by construction under the generator's own unit model (unitmodel.py): components with
 PARAM/INPUT/OUTPUT/STATE, several loops with commensurate periods, PROCs (unit-generic ones too),
-sub-instances, POOLs indexed in ways section 7 accepts, IF/FOR (and WHILE outside @EMBEDDED),
+sub-instances, POOLs indexed in ways section 7 accepts, IF/FOR (and WHILE outside @EMBEDDED) with BREAK,
 TO between scaled units, rational powers, every built-in function, F32, F64 and I32 arithmetic.
 """
 
@@ -429,6 +429,7 @@ class Body:
         self.scopes: list[list[Var]] = [list(params)]
         self.loop_vars: list[tuple[str, int]] = []  # (name, stop): the variable runs over 0..stop-1
         self.callable = list(info.procs)  # a PROC body may call only earlier PROCs (no recursion)
+        self.loop_depth = 0  # FOR and WHILE bodies around the statement being made (for BREAK)
 
     # --- names in scope ---------------------------------------------------------------------
     def readable(self) -> list[Var]:
@@ -471,6 +472,8 @@ class Body:
 
     def statement(self, depth: int) -> list[str]:
         rng = self.rng
+        if self.loop_depth and rng.random() < 0.06:
+            return [f"IF {self.expr(BOOL, 1).text}", "  BREAK", "END"]
         r = rng.random()
         if depth >= 3:
             r = r * 0.5
@@ -541,7 +544,9 @@ class Body:
             elif not self.embedded and self.g.chance(0.3):
                 bound = f"clamp({self.closed(I32, 2)}, 0, {stop})"
             self.loop_vars.append((var, stop))
+            self.loop_depth += 1
             lines = [f"FOR {var} IN {start}..{bound}"] + self.nested(rng.randint(1, 3), depth)
+            self.loop_depth -= 1
             self.loop_vars.pop()
             return lines + ["END"]
         if not self.embedded and r < 0.95:
@@ -550,7 +555,9 @@ class Body:
                 f"LET {counter}: I32 = 0",
                 f"WHILE {counter} < {rng.randint(1, 4)} AND {self.expr(BOOL, 2).text}",
             ]
+            self.loop_depth += 1
             lines += self.nested(rng.randint(1, 2), depth)
+            self.loop_depth -= 1
             return lines + [f"  {counter} = {counter} + 1", "END"]
         return []
 

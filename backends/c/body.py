@@ -28,11 +28,12 @@ from aerolang.backends.c.symbols import ComponentSymbols, ModuleSymbols
 from aerolang.ir import nodes
 from aerolang.ir.semantics import i32_from_float, wrap_i32
 from aerolang.ir.types import Bool, Float, Int
-from aerolang.ir.walk import instructions
+from aerolang.ir.walk import instructions, loop_breaks
 
 INDENT = "    "
 _COMMENT = re.compile(r"/\*.*?\*/")
 # MISRA deviations, documented in docs/misra-deviations.md
+SECOND_BREAK = "DEV-C003 a BREAK of the source beside the loop's own exit"
 EARLY_RETURN = "DEV-C002 a RETURN before the end of a PROC is an early return in C too"
 FLOAT_OPS = {"add": "+", "sub": "-", "mul": "*", "div": "/"}
 COMPARE_OPS = {"lt": "<", "le": "<=", "gt": ">", "ge": ">=", "eq": "==", "ne": "!="}
@@ -404,6 +405,9 @@ class BodyWriter:
                 self.while_loop(i)
             case nodes.Assert():
                 pass  # --contracts off: no code (under check, ir/contracts.py rewrote it)
+            case nodes.Break():
+                self.flush()
+                self.line("break;")
             case _:
                 raise AssertionError(i)
 
@@ -550,6 +554,7 @@ class BodyWriter:
             stop = Expr(name, False)
         self.flush()
         var = self.locals_map[i.var.name]
+        self.several_breaks(loop_breaks(i.body))
         self.line(f"for (int32_t {var} = {start.text}; {var} < {stop.text}; {var}++) {{")
         bounds = [self.constant(x) for x in (i.start, i.stop)]
         if None not in bounds:
@@ -558,14 +563,20 @@ class BodyWriter:
         self.for_ranges.pop(i.var.name, None)
         self.line("}")
 
+    def several_breaks(self, count: int) -> None:
+        if count > 1:  # MISRA 15.4 allows one break per loop
+            self.line(f"/* cppcheck-suppress misra-c2012-15.4 ; {SECOND_BREAK} */")
+
     def while_loop(self, i: nodes.While) -> None:
         self.flush()
         condition = self.pure(i.condition_block, i.condition, tail_call=True)
         if condition is not None:
+            self.several_breaks(loop_breaks(i.body))
             self.line(f"while ({condition.text}) {{")
             self.nested(i.body)
             self.line("}")
             return
+        self.several_breaks(loop_breaks(i.body) + 1)
         self.line("for (;;) {")
         self.depth += 1
         self.block(i.condition_block, tail_call=True)

@@ -181,6 +181,8 @@ class BodyEmitter:
                 )
             case nodes.If():
                 return self.if_(instr, depth)
+            case nodes.Break():
+                return self.simple(group, (), lambda ops: ["break"], depth)
             case nodes.For(var=var, start=a, stop=b, bounds_block=bounds, body=body):
                 head = self.condition_group(bounds, (a, b))
                 name = self.local_name(var.name)

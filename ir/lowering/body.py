@@ -48,6 +48,7 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules, ContractLowerin
             tuple[tuple[str, ...], str, str, Span]
         ] = []  # (path, component, proc, span)
         self.is_open = OpenLiterals()
+        self.loop_depth = 0  # FOR and WHILE bodies around the statement (for BREAK)
 
     # --- plumbing ---------------------------------------------------------------------------
 
@@ -71,6 +72,13 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules, ContractLowerin
             self.stmt(s)
         self.scopes.pop()
         return nodes.Block(tuple(self.blocks.pop()))
+
+    def loop_body(self, stmts) -> nodes.Block:
+        self.loop_depth += 1
+        try:
+            return self.block(stmts)
+        finally:
+            self.loop_depth -= 1
 
     def sub_block(self, fn) -> tuple[nodes.Block, object]:
         """Run `fn` with instructions collected into their own block (conditions, AND/OR)."""
@@ -124,8 +132,18 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules, ContractLowerin
                 self.for_(s)
             case ast.While():
                 cond_block, cond = self.sub_block(lambda: self.condition(s.condition))
-                body = self.block(s.body)
+                body = self.loop_body(s.body)
                 self.emit(nodes.While(cond_block, cond, body, s.span))
+            case ast.Break():
+                if not self.loop_depth:
+                    self.error(
+                        "E0001",
+                        "BREAK outside a FOR or WHILE",
+                        s.span,
+                        help_("BREAK leaves the innermost FOR or WHILE; to leave a PROC, RETURN"),
+                    )
+                else:
+                    self.emit(nodes.Break(s.span))
             case ast.Return():
                 self.return_(s)
             case ast.ExprStmt(call=call):
@@ -259,7 +277,7 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules, ContractLowerin
         var = nodes.Local(s.var, I32)
         self.scopes.append({})
         self.declare(s.var, Symbol("loopvar", var, I32, s.var_span, "I32"))
-        body = self.block(s.body)
+        body = self.loop_body(s.body)
         self.scopes.pop()
         self.emit(nodes.For(var, start, stop, bounds_block, body, s.span))
 
