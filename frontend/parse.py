@@ -30,7 +30,11 @@ def decode(data: bytes, path: str, diags: Diagnostics) -> SourceFile:
             help_("save the file as UTF-8"),
         )
         return SourceFile(path, data.decode("utf-8", "replace"))
-    return SourceFile(path, text.removeprefix("\ufeff"))
+    # A line ends at LF, CR LF or a lone CR (as editors show it): one spelling, LF, from here on,
+    # so a CR can never end a line for one reader of the text (Python, a terminal) but not for
+    # the lexer (issue 12).
+    text = text.removeprefix("\ufeff").replace("\r\n", "\n").replace("\r", "\n")
+    return SourceFile(path, text)
 
 
 def parse(source: SourceFile, diags: Diagnostics) -> ast.Module | None:

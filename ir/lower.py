@@ -2,6 +2,7 @@
 and PROC signatures), then every PROC and LOOP body, then module INSTANCEs."""
 
 from aerolang.frontend import ast
+from aerolang.frontend.spelling import type_text
 from aerolang.ir import nodes
 from aerolang.ir.context import ComponentInfo, FieldInfo, ModuleContext, ParamSig, ProcSig
 from aerolang.ir.lowering import BodyLowerer, Symbol
@@ -96,7 +97,7 @@ def _const(m: ModuleContext, decl: ast.ConstDecl) -> None:
     if isinstance(t, (Pool, List)):
         m.diags.error("E0203", "a CONST must be a scalar (F32, F64, I32 or BOOL)", decl.type.span)
         return
-    written = m.snippet(decl.type.span)
+    written = type_text(decl.type)
     value = _initial_value(m, decl.value, t, f"CONST '{decl.name}'", written, decl.type.span)
     if value is not None and decl.name not in m.consts:
         m.consts[decl.name] = (nodes.ConstDef(decl.name, t, value, decl.name_span), written)
@@ -145,7 +146,7 @@ def _collect_members(m: ModuleContext, info: ComponentInfo) -> None:
         match member:
             case ast.FieldDecl():
                 t = m.resolve_type(member.type)
-                written = m.snippet(member.type.span)
+                written = type_text(member.type, t.size if isinstance(t, Pool) else None)
                 operand = nodes.FieldRef((), member.name, member.kind, t)
                 symbol = Symbol("field", operand, t, member.name_span, written)
                 info.fields[member.name] = FieldInfo(member.kind, t, symbol, member)

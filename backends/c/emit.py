@@ -10,6 +10,7 @@ from importlib.resources import files
 from pathlib import Path
 
 from aerolang.backends.c import symbols as sym
+from aerolang.backends.c import text
 from aerolang.backends.c.body import INDENT, BodyWriter
 from aerolang.backends.c.literals import c_type, const_literal, zero_literal
 from aerolang.backends.c.names import mangle_all
@@ -25,10 +26,15 @@ from aerolang import __version__
 RUNTIME_FILES = ("aero_types.h", "aero_math.h", "aero_math.c", "aero_rt.h")
 
 
+# Each `comment` below is the text of a `/* */` comment, escaped when the value is made (text.py):
+# it may hold names, units as written and the source file's name.
 @dataclass(frozen=True, slots=True)
 class Member:
     decl: str
     comment: str
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "comment", text.comment(self.comment))
 
 
 @dataclass(frozen=True, slots=True)
@@ -37,6 +43,9 @@ class Struct:
     name: str
     members: tuple[Member, ...]
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "comment", text.comment(self.comment))
+
 
 @dataclass(frozen=True, slots=True)
 class Function:
@@ -44,6 +53,9 @@ class Function:
     signature: str
     body: tuple[str, ...]
     suppress: str | None = None  # a MISRA deviation of the definition, as a cppcheck comment
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "comment", text.comment(self.comment))
 
 
 # MISRA C:2012 rule 8.7 wants an external object or function that one translation unit uses
@@ -70,9 +82,9 @@ def emit_module(module: nodes.Module, out_dir: Path) -> list[Path]:
     header, source = generate(module)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
-    for name, text in ((f"{module.name}.h", header), (f"{module.name}.c", source)):
+    for name, content in ((f"{module.name}.h", header), (f"{module.name}.c", source)):
         path = out_dir / name
-        path.write_text(text)
+        path.write_text(content)
         written.append(path)
     for name in RUNTIME_FILES:
         written.append(Path(shutil.copyfile(runtime_dir() / name, out_dir / name)))
@@ -84,7 +96,9 @@ def generate(module: nodes.Module) -> tuple[str, str]:
     symbols = sym.build(module)
     comps = {c.name: c for c in module.components}
     ordered = dependency_order(module)
-    common = dict(version=__version__, source=Path(module.source_path).name, module=module.name)
+    common = dict(
+        version=__version__, source=text.comment(Path(module.source_path).name), module=module.name
+    )
     structs = [component_struct(comps[name], symbols, comps) for name in ordered]
     prototypes, functions = [], []
     called = {
@@ -104,7 +118,7 @@ def generate(module: nodes.Module) -> tuple[str, str]:
     instance_decls = [
         (
             f"{symbols.components[i.component].c_type} {symbols.instances[i.name].c_name}",
-            _instance_comment(i, comps[i.component]),
+            text.comment(_instance_comment(i, comps[i.component])),
         )
         for i in module.instances
     ]
@@ -153,42 +167,40 @@ def component_struct(
 ) -> Struct:
     """The component's struct, each member with its comment (the cffi loader declares the same)."""
     cs = symbols.components[comp.name]
-    members = []
+    members: list[tuple[str, str]] = []  # (declaration, comment)
     for f in comp.fields:
         size = f"[{f.type.size}]" if isinstance(f.type, Pool) else ""
-        members.append(
-            Member(f"{c_type(f.type)} {cs.fields[f.name]}{size};", f"{f.kind} {f.written}")
-        )
+        members.append((f"{c_type(f.type)} {cs.fields[f.name]}{size};", f"{f.kind} {f.written}"))
     for inst in comp.instances:
         members.append(
-            Member(
+            (
                 f"{symbols.components[inst.component].c_type} {cs.instances[inst.name].c_name};",
                 f"INSTANCE {inst.component}{_args_text(inst, comps[inst.component])}",
             )
         )
     if cs.tick_period:
         members.append(
-            Member(
+            (
                 f"uint32_t {sym.TICK_FIELD};",
                 f"base ticks elapsed, modulo {cs.tick_period} (the loop schedule repeats)",
             )
         )
     if cs.checked:
         members.append(
-            Member(
+            (
                 f"int32_t {sym.FAULT_FIELD};",
                 "0, or the source line of the first out-of-range POOL index",
             )
         )
     if cs.empty:
-        members.append(Member(f"uint8_t {sym.EMPTY_FIELD};", "C has no empty struct"))
+        members.append((f"uint8_t {sym.EMPTY_FIELD};", "C has no empty struct"))
     flags = ["@EMBEDDED"] if comp.embedded else []
     if comp.base_tick_seconds is not None:
         flags.append(f"base tick {_seconds(comp.base_tick_seconds)}")
     comment = f"COMPONENT {comp.name}" + (f" ({'; '.join(flags)})" if flags else "")
-    width = max(len(m.decl) for m in members)  # the comments in one column
+    width = max(len(decl) for decl, _ in members)  # the comments in one column
     return Struct(
-        comment, cs.c_type, tuple(Member(m.decl.ljust(width), m.comment) for m in members)
+        comment, cs.c_type, tuple(Member(decl.ljust(width), note) for decl, note in members)
     )
 
 

@@ -14,6 +14,7 @@ from aerolang.backends.python import runtime
 from aerolang.backends.python.body import BodyEmitter, instr_operands, temp_uses
 from aerolang.backends.python.names import PYTHON_KEYWORDS, Scope, python_name
 from aerolang.backends.python.operators import Printer
+from aerolang.backends.python.text import comment, string
 from aerolang.backends.templating import render
 from aerolang.ir import nodes, portable_math
 from aerolang.ir.passes.bounds import IndexRanges as Ranges
@@ -97,13 +98,14 @@ class ModuleEmitter:
         consts = [self.const_line(c) for c in self.m.consts]
         classes = [self.component(c) for c in self.m.components]
         instances = [
-            f"{self.module_scope[i.name]} = {self.construct(i)}  # INSTANCE {i.name}: {i.component}"
+            f"{self.module_scope[i.name]} = {self.construct(i)}  # "
+            + comment(f"INSTANCE {i.name}: {i.component}")
             for i in self.m.instances
         ]
         return render(
             "python/templates/module.j2",
-            source=self.source_name,
-            module=self.m.name,
+            source=comment(self.source_name),
+            module=comment(self.m.name),
             exact=self.exact,
             imports=self.imports(),
             consts=consts,
@@ -134,7 +136,8 @@ class ModuleEmitter:
         )
 
     def const_line(self, c: nodes.ConstDef) -> str:
-        return f"{self.module_scope[c.name]} = {self.scratch().literal(c.value).text}  # CONST {c.type}"
+        value = self.scratch().literal(c.value).text
+        return f"{self.module_scope[c.name]} = {value}  # " + comment(f"CONST {c.type}")
 
     # --- names across components ----------------------------------------------------------------
     def field_path(self, comp: nodes.Component, ref: nodes.FieldRef) -> str:
@@ -167,10 +170,11 @@ class ModuleEmitter:
             members.append(TICK)
         return {
             "name": names.class_name,
-            "doc": self.class_doc(comp),
+            "doc": comment(self.class_doc(comp)),
             "slots": _slots(members),
             "properties": [
-                f'{names[f.name]} = {self.need("binary32_field")}("{stored[f.name]}")  # {f.kind} {f.written}'
+                f'{names[f.name]} = {self.need("binary32_field")}("{stored[f.name]}")  # '
+                + comment(f"{f.kind} {f.written}")
                 for f in comp.fields
                 if f.name in stored
             ],
@@ -229,17 +233,18 @@ class ModuleEmitter:
         lines = []
         for f in comp.fields:
             name = names[f.name]
-            comment = f"  # {f.kind} {f.written}"
+            note = "  # " + comment(f"{f.kind} {f.written}")
             if isinstance(f.type, (Pool, List)):
-                lines.append(f"self.{name} = {self.container(comp, f, name)}{comment}")
+                lines.append(f"self.{name} = {self.container(comp, f, name)}{note}")
             elif f.kind == "PARAM":
-                lines.append(f"self.{name} = {name}{comment}")
+                lines.append(f"self.{name} = {name}{note}")
             else:
                 value = literal.literal(f.init).text if f.init is not None else _zero(f.type)
-                lines.append(f"self.{name} = {value}{comment}")
+                lines.append(f"self.{name} = {value}{note}")
         for inst in comp.instances:
             lines.append(
-                f"self.{names[inst.name]} = {self.construct(inst)}  # INSTANCE {inst.component}"
+                f"self.{names[inst.name]} = {self.construct(inst)}  # "
+                + comment(f"INSTANCE {inst.component}")
             )
         if len(comp.loops) > 1:
             lines.append(f"self.{TICK} = 0  # base ticks elapsed, modulo {_period_lcm(comp)}")
@@ -249,8 +254,8 @@ class ModuleEmitter:
         element = f.type.element
         rounding = self.exact and isinstance(element, Float) and element.bits == 32
         convert = [self.need("f32")] if rounding else []
-        label = repr(f"{comp.name}.{f.name}")
-        source = repr(self.source_name)
+        label = string(f"{comp.name}.{f.name}")
+        source = string(self.source_name)
         if isinstance(f.type, List):
             return f"{self.need('List')}({', '.join([label, source, *convert])})"
         init = self.scratch().literal(f.init).text if f.init is not None else _zero(element)
@@ -324,7 +329,7 @@ class ModuleEmitter:
             ranges.loop_vars.update(saved)
         return {
             "head": f"def {self.names[comp.name][proc.name]}(self{params}) -> {result}:",
-            "doc": f"PROC {proc.name}{generic}({written}){arrow}",
+            "doc": comment(f"PROC {proc.name}{generic}({written}){arrow}"),
             "body": self.binary32_arguments(proc, emitter) + body,
         }
 
@@ -346,7 +351,7 @@ class ModuleEmitter:
         every = "every base tick" if loop.every == 1 else f"every {loop.every} base ticks"
         return {
             "head": f"def {self.names[comp.name].loops[loop.name]}(self) -> None:",
-            "doc": f"LOOP {loop.name}, PERIOD {_seconds(loop.period_seconds)} ({every}).",
+            "doc": comment(f"LOOP {loop.name}, PERIOD {_seconds(loop.period_seconds)} ({every})."),
             "body": emitter.block(loop.body, 0),
         }
 
@@ -364,7 +369,7 @@ class ModuleEmitter:
         order = ", ".join(f"{loop.name} every {_nth(loop.every)}" for loop in comp.loops)
         return {
             "alias": None,
-            "doc": f"One base tick ({_seconds(comp.base_tick_seconds)}): {order}.",
+            "doc": comment(f"One base tick ({_seconds(comp.base_tick_seconds)}): {order}."),
             "body": body,
         }
 
