@@ -80,6 +80,8 @@ class AeroLoads:
     CDi_near_field      induced drag coefficient from Kutta-Joukowski on the bound vortices with the
                         velocity all vortices induce there (a cross-check of the Trefftz value; the
                         reported value itself for the free wake) [-]
+    unsteady_lift_per_span  the free wake's share of lift_per_span from the unsteady Bernoulli
+                        term rho dGamma/dt A n [N/m] (None for the steady lattice)
     """
 
     CL: float
@@ -101,6 +103,7 @@ class AeroLoads:
     elastic_axis: float
     drag_method: str
     CDi_near_field: float
+    unsteady_lift_per_span: np.ndarray | None = None
 
     @property
     def lift_to_induced_drag(self) -> float:

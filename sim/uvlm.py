@@ -388,6 +388,9 @@ class _Stage:
             elastic_axis=self.model.planform.elastic_axis,
             drag_method="near-field",
             CDi_near_field=drag / (dynamic_pressure * area),
+            unsteady_lift_per_span=((unsteady @ lift_dir).reshape(n_c, n_s).sum(axis=0) / width)[
+                starboard
+            ],
         )
         return loads, gamma
 

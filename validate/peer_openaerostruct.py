@@ -15,13 +15,14 @@ from openaerostruct.integration.aerostruct_groups import AerostructGeometry, Aer
 OUTER_RADIUS, WALL, E, G = 0.004, 0.001, 125e9, 5e9
 
 
-def half_wing_mesh(eta: float, n_span: int) -> np.ndarray:
+def half_wing_mesh(eta: float, n_span: int, unswept_leading_edge: bool = False) -> np.ndarray:
     """OpenAeroStruct's layout: (chordwise nodes, spanwise nodes, xyz), tip (y = -b/2) first; its
-    beam has a node at each spanwise station."""
+    beam has a node at each spanwise station. The leading edge makes the 30 % line straight and
+    unswept (the simulator's default), or is itself unswept."""
     fractions = g.half_span_stations(n_span // 2, "uniform")[::-1]
     y = -0.5 * g.SPAN * fractions
     chord = g.ROOT_CHORD * (1.0 - (1.0 - g.TAPER) * fractions)
-    x_le = g.ELASTIC_AXIS * (g.ROOT_CHORD - chord)
+    x_le = 0.0 * chord if unswept_leading_edge else g.ELASTIC_AXIS * (g.ROOT_CHORD - chord)
     s = np.linspace(0.0, 1.0, g.N_CHORD + 1)
     m, p = eta * g.THICKNESS, g.CAMBER_POSITION
     camber = np.where(
@@ -34,22 +35,35 @@ def half_wing_mesh(eta: float, n_span: int) -> np.ndarray:
     return mesh
 
 
-def analyse(eta: float, rigid: bool, n_span: int) -> dict:
+def analyse(
+    eta: float,
+    rigid: bool,
+    n_span: int,
+    spar: float = g.ELASTIC_AXIS,
+    unswept_leading_edge: bool = False,
+    alpha_deg: float = g.ALPHA_DEG,
+    stiffness: tuple[float, float] | None = None,
+) -> dict:
+    """One aerostructural analysis; `stiffness` (EI, GJ) sets E and G of the same tube."""
+    section = np.pi / 4 * (OUTER_RADIUS**4 - (OUTER_RADIUS - WALL) ** 4)
+    young, shear = (
+        (E, G) if stiffness is None else (stiffness[0] / section, stiffness[1] / (2 * section))
+    )
     surface = {
         "name": "wing",
         "symmetry": True,
         "S_ref_type": "projected",
         "fem_model_type": "tube",
-        "mesh": half_wing_mesh(eta, n_span),
+        "mesh": half_wing_mesh(eta, n_span, unswept_leading_edge),
         "twist_cp": np.zeros(2),
         "radius_cp": np.full(2, OUTER_RADIUS),
         "thickness_cp": np.full(2, WALL),
         # A rigid wing: the same tube a million times stiffer.
-        "E": E * (1e6 if rigid else 1.0),
-        "G": G * (1e6 if rigid else 1.0),
+        "E": young * (1e6 if rigid else 1.0),
+        "G": shear * (1e6 if rigid else 1.0),
         "yield": 1e9,
         "mrho": 1600.0,
-        "fem_origin": g.ELASTIC_AXIS,
+        "fem_origin": spar,
         "wing_weight_ratio": 1.0,
         "struct_weight_relief": False,
         "distributed_fuel_weight": False,
@@ -66,7 +80,7 @@ def analyse(eta: float, rigid: bool, n_span: int) -> dict:
     ivc = om.IndepVarComp()
     for name, value, units in (
         ("v", g.V, "m/s"),
-        ("alpha", g.ALPHA_DEG, "deg"),
+        ("alpha", alpha_deg, "deg"),
         ("Mach_number", 0.0, None),
         ("re", 1e5, "1/m"),
         ("rho", g.RHO, "kg/m**3"),
@@ -115,14 +129,13 @@ def analyse(eta: float, rigid: bool, n_span: int) -> dict:
     solver.options["atol"], solver.options["iprint"] = 1e-10, -1
     prob.run_model()
     disp = prob.get_val("point.coupled.wing.disp")  # per node: dx dy dz, rotations about x y z
-    section = np.pi / 4 * (OUTER_RADIUS**4 - (OUTER_RADIUS - WALL) ** 4)
     return {
         "CL": float(prob.get_val("point.wing_perf.CL")[0]),
         "CDi": float(prob.get_val("point.wing_perf.CDi")[0]),
         "tip_deflection": float(disp[0, 2]),
         "tip_twist": float(disp[0, 4]),  # about +y: nose up positive
-        "EI": E * section,
-        "GJ": G * 2 * section,
+        "EI": young * section,
+        "GJ": shear * 2 * section,
     }
 
 
@@ -136,6 +149,20 @@ def main() -> None:
             "elastic": analyse(eta, False, g.N_SPAN),
         }
     result["flat_refined"] = {str(n): analyse(0.0, False, n) for n in g.AEROELASTIC_REFINED_SPANS}
+    # issue 18's case: unswept leading edge, spar on the (forward-swept) 35 % chord line
+    case = g.SWEPT_SPAR_CASE
+    result["swept_spar"] = {
+        state: analyse(
+            case["eta"],
+            state == "rigid",
+            case["n_span"],
+            case["spar"],
+            True,
+            case["alpha_deg"],
+            (case["EI"], case["GJ"]),
+        )
+        for state in ("rigid", "elastic")
+    }
     print(json.dumps(result))
 
 

@@ -56,17 +56,31 @@ def ours_unsteady(
     return [h.CL for h in history], [h.CDi for h in history]
 
 
-def ours_aeroelastic(eta: float, rigid: bool, n_span: int = g.N_SPAN) -> dict:
+def ours_aeroelastic(
+    eta: float,
+    rigid: bool,
+    n_span: int = g.N_SPAN,
+    wing: Planform | None = None,
+    structure: StructureConfig | None = None,
+    alpha_deg: float = g.ALPHA_DEG,
+) -> dict:
     """The simulator's lattice and spar coupled at the fixed angle of attack (the simulation trims
     instead), iterated to 1e-10 m and rad; the peer's lattice conventions."""
     settings = LatticeSettings(n_span, g.N_CHORD, span_spacing="uniform", **PEER_CONVENTIONS)
-    solver = SteadyVLM(Planform(g.SPAN), eta, settings)
-    wing = AeroelasticWing(
-        StructureConfig(rigid=rigid),
+    solver = SteadyVLM(wing or Planform(g.SPAN), eta, settings)
+    structure = structure or StructureConfig()
+    wing_model = AeroelasticWing(
+        StructureConfig(
+            rigid=rigid,
+            bending_stiffness=structure.bending_stiffness,
+            torsional_stiffness=structure.torsional_stiffness,
+        ),
         AeroelasticConfig(deflection_tolerance=1e-10, twist_tolerance=1e-10, max_iterations=200),
     )
-    alpha = np.radians(g.ALPHA_DEG)
-    solution = wing.iterate(lambda shape: solver.solve(g.V, alpha, g.RHO, shape), solver.planform)
+    alpha = np.radians(alpha_deg)
+    solution = wing_model.iterate(
+        lambda shape: solver.solve(g.V, alpha, g.RHO, shape), solver.planform
+    )
     if not solution.converged:
         raise SystemExit("the aeroelastic iteration did not converge")
     return {
@@ -88,7 +102,8 @@ def main() -> int:
     lines = [
         f"Case-study wing (span {g.SPAN} m, taper {g.TAPER}, straight elastic axis at {g.ELASTIC_AXIS:.0%} chord), "
         f"V = {g.V} m/s, alpha = {g.ALPHA_DEG} deg, {g.N_SPAN} x {g.N_CHORD} full-wing mesh, chordwise "
-        "uniform, trailing legs along the chord plane (x) in both steady codes, core 1e-4 m.",
+        "uniform, trailing legs along the chord plane (x) in both steady codes; our core 1 % of the "
+        "smallest panel.",
         "",
         f"Steady lattice against AeroSandbox {asb['version']} VortexLatticeMethod (horseshoes, near-field "
         "Kutta-Joukowski drag):",
@@ -167,7 +182,10 @@ def aeroelastic_lines(oas: dict) -> list[str]:
         f"coupled by its Gauss-Seidel solver) at the fixed alpha = {g.ALPHA_DEG} deg: the simulator's spar, "
         f"EI {oas['flat']['elastic']['EI']:.2f} N m^2, GJ {oas['flat']['elastic']['GJ']:.3f} N m^2 (OpenAeroStruct: "
         "the 8/6 mm tube, E 125 GPa, G 5 GPa), on the elastic axis at 30 % chord; uniform spanwise, "
-        f"{g.N_CHORD} chordwise panels; ours with the peer's lattice conventions:",
+        f"{g.N_CHORD} chordwise panels; ours with the peer's lattice conventions. The last two rows "
+        "are issue 18's case: unswept leading edge, spar on the 35 % chord line (swept forward by "
+        f"5.0 deg), EI {g.SWEPT_SPAR_CASE['EI']:g} N m^2, GJ {g.SWEPT_SPAR_CASE['GJ']:g} N m^2, "
+        f"alpha {g.SWEPT_SPAR_CASE['alpha_deg']:g} deg:",
         "",
         "| case | spanwise panels | CL ours | CL OpenAeroStruct | diff | tip deflection ours / OAS [mm] | diff "
         "| tip twist ours / OAS [deg] | diff |",
@@ -181,8 +199,26 @@ def aeroelastic_lines(oas: dict) -> list[str]:
     cases += [
         ("flat, elastic", 0.0, False, int(n), theirs) for n, theirs in oas["flat_refined"].items()
     ]
-    for label, eta, rigid, n_span, theirs in cases:
-        ours = ours_aeroelastic(eta, rigid, n_span)
+    case = g.SWEPT_SPAR_CASE
+    swept = {
+        "wing": Planform(g.SPAN, elastic_axis=case["spar"], leading_edge_sweep=0.0),
+        "structure": StructureConfig(bending_stiffness=case["EI"], torsional_stiffness=case["GJ"]),
+        "alpha_deg": case["alpha_deg"],
+    }
+    cases = [(label, eta, rigid, n_span, theirs, {}) for label, eta, rigid, n_span, theirs in cases]
+    cases += [
+        (
+            f"unswept LE, spar at 35 %, cambered, {state}",
+            case["eta"],
+            state == "rigid",
+            case["n_span"],
+            oas["swept_spar"][state],
+            swept,
+        )
+        for state in ("rigid", "elastic")
+    ]
+    for label, eta, rigid, n_span, theirs, geometry in cases:
+        ours = ours_aeroelastic(eta, rigid, n_span, **geometry)
         row = f"| {label} | {n_span} | {ours['CL']:.4f} | {theirs['CL']:.4f} | {percent(ours['CL'], theirs['CL'])} |"
         if rigid:
             row += " - | | - | |"

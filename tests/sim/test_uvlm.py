@@ -172,3 +172,50 @@ def test_span_morphing_keeps_the_wake_and_settles_on_the_new_steady_lift():
     assert model.wake_rows == 30
     final = run(model, 0.02, 1.0)[-1]
     assert final.CL == pytest.approx(SteadyVLM(wider, 0.2).solve(V, ALPHA, RHO).CL, rel=0.02)
+
+
+def wagner(s):
+    """Jones's approximation of Wagner's function; s is the travel in semichords."""
+    return 1.0 - 0.165 * np.exp(-0.0455 * s) - 0.335 * np.exp(-0.3 * s)
+
+
+def impulsive_start_root_cl(n_chord: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Impulsive start of an AR 40 rectangular wing with a prescribed flat wake, V dt = panel
+    chord: the root strip's cl over its steady value, split into the bound-edge (Kutta-Joukowski)
+    part and the unsteady rho dGamma/dt part, against the travel in semichords."""
+    chord, speed, alpha = 0.2, 10.0, np.radians(2.0)
+    wing = Planform(40 * chord, root_chord=chord, taper=1.0)
+    settings = LatticeSettings(40, n_chord, span_spacing="uniform")
+    dt, steps = chord / (n_chord * speed), 2 * n_chord
+    model = FreeWakeUVLM(wing, 0.0, settings, WakeSettings(max_rows=steps + 1, free=False))
+    steady = SteadyVLM(wing, 0.0, settings).solve(speed, alpha, 1.225).lift_per_span[0]
+    total, bound = [], []
+    for _ in range(steps):
+        loads = model.step(dt, speed, alpha, 1.225)
+        total.append(loads.lift_per_span[0] / steady)
+        unsteady = loads.unsteady_lift_per_span[0] / steady
+        bound.append(total[-1] - unsteady)
+    s = 2.0 * speed * dt * np.arange(1, steps + 1) / chord
+    return s, np.array(total), np.array(bound)
+
+
+def test_impulsive_start_converges_to_wagner_in_the_2d_limit():
+    """Issue 18: the peer's curve equals our unsteady term at step k plus our bound-edge term at
+    step k-1. Both pairings are first-order approximations of the same limit: refining the
+    chordwise mesh (and dt with it) brings ours down onto Wagner's function, the peer's up, and
+    the gap between them (the bound-edge term's change over one step) halves with each
+    refinement. At equal resolution the peer's pairing is the closer (see docs/physics.md)."""
+    errors, gaps = [], []
+    for n_chord in (4, 8):
+        s, total, bound = impulsive_start_root_cl(n_chord)
+        unsteady = total - bound
+        lagged = np.concatenate([[0.0], bound[:-1]]) + unsteady
+        at = int(np.argmin(np.abs(s - 2.0)))  # two semichords (one chord) travelled
+        errors.append((total[at] - wagner(s[at]), lagged[at] - wagner(s[at])))
+        gaps.append(total[at] - lagged[at])
+        assert total[0] > 1.0  # the first step carries the added-mass impulse of the start
+        assert np.all(np.diff(total[1:]) > -1e-3)  # then a Wagner-like rise, no dip
+    ours, peers = np.array(errors).T
+    assert 0.0 < ours[1] < ours[0] < 0.06  # ours above Wagner and converging onto it
+    assert abs(peers[1]) < 0.01 and abs(peers[0]) < 0.02
+    assert 0.4 < gaps[1] / gaps[0] < 0.8  # first order in dt
