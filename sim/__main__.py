@@ -3,6 +3,7 @@
     aerolang-sim                                    # the default (morphing) scenario
     aerolang-sim scenarios/rigid.toml scenarios/morphing.toml -o out/sim
     aerolang-sim scenarios/morphing.toml --controller my_package.ctrl:Controller
+    aerolang-sim sweep scenarios/morphing.toml --param flight.mass=1.2kg,1.3kg -o out/sweep
 
 Each run writes OUT/NAME.csv (one column per recorded quantity, unit in the header) and
 OUT/NAME.scenario.toml (every field, as flown); OUT/*.png overlay all runs.
@@ -130,6 +131,11 @@ def table1(results: dict[str, SimulationResult]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["sweep"]:
+        from aerolang.sim.sweep import main as sweep
+
+        return sweep(argv[1:])
     parser = argparse.ArgumentParser(prog="aerolang-sim", description=__doc__.split("\n\n")[0])
     parser.add_argument(
         "scenarios", nargs="*", type=Path, help="scenario TOML files (default: built-in defaults)"
