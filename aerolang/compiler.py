@@ -87,6 +87,10 @@ def _analyse(data: bytes, path: str, target: str | None, record: bool) -> Analys
     try:
         module = lower_module(tree, source, diags, seen)
         pipeline.run_checks(module, diags, target)
+        if target is not None and not diags.has_errors:
+            from aerolang.backends import check as backend_check
+
+            backend_check(module, target, diags)
     except Exception as err:
         raise InternalError(path, getattr(err, "aerolang_position", None)) from err
     return Analysis(source, diags, tree, module, seen)

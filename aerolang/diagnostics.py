@@ -55,21 +55,32 @@ class Diagnostics:
 def render_text(diag: Diagnostic, source: SourceFile) -> str:
     """rustc-style: header, the source line with a caret underline, then note/help lines."""
     s = diag.span
-    out = [
-        f"{source.path}:{s.line}:{s.col}: {diag.severity}[{diag.code}]: {_shortened(diag.message)}"
-    ]
+    path = visible(source.path)
+    out = [f"{path}:{s.line}:{s.col}: {diag.severity}[{diag.code}]: {_shortened(diag.message)}"]
     out.extend(_excerpt(source, s))
     for n in diag.notes:
-        where = f" (at {source.path}:{n.span.line}:{n.span.col})" if n.span else ""
+        where = f" (at {path}:{n.span.line}:{n.span.col})" if n.span else ""
         out.append(f"  = {n.kind}: {_shortened(n.message)}{where}")
     return "\n".join(out)
+
+
+def visible(text: str) -> str:
+    """Text for a terminal: every character that is not printable (ESC, BEL and the other
+    controls, line breaks of every kind, bidirectional overrides, a file name's undecodable
+    bytes) spelled as a Python escape, so a message or a file name from the source can neither
+    drive the terminal nor hide what it says."""
+    if text.isprintable():
+        return text
+    return "".join(ch if ch.isprintable() else ascii(ch)[1:-1] for ch in text)
 
 
 MAX_MESSAGE_WIDTH = 300
 
 
 def _shortened(message: str) -> str:
-    """A message quoting a huge name or expression keeps its start and end (JSON keeps it whole)."""
+    """A message quoting a huge name or expression keeps its start and end (JSON keeps it whole);
+    either way it is made `visible`."""
+    message = visible(message)
     if len(message) <= MAX_MESSAGE_WIDTH:
         return message
     return f"{message[: MAX_MESSAGE_WIDTH - 80]} ... {message[-60:]}"
@@ -88,6 +99,8 @@ def _excerpt(source: SourceFile, s: Span) -> list[str]:
     if s.line > len(source.lines):
         return []
     text = source.line_text(s.line).expandtabs(1).translate(_VISIBLE_CONTROLS)
+    if not text.isprintable():  # a format character (a bidirectional override) or a separator
+        text = "".join(ch if ch.isprintable() else "\ufffd" for ch in text)
     gutter = str(s.line)
     pad = " " * len(gutter)
     start, end = s.col - 1, (s.end_col - 1 if s.end_line == s.line else len(text))

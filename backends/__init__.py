@@ -4,6 +4,16 @@ from pathlib import Path
 
 from aerolang.ir import nodes
 
+from aerolang.diagnostics import Diagnostics
+
+
+def check(module: nodes.Module, target: str, diags: Diagnostics) -> None:
+    """What only the backend can tell (E0400): for C, names its generated code cannot use."""
+    if target == "c":
+        from aerolang.backends.c.symbols import check as check_c_names
+
+        check_c_names(module, diags)
+
 
 def generate(module: nodes.Module, target: str, out_dir: Path, exact: bool = False) -> list[Path]:
     """Write the generated files for `target` ("py" or "c") into out_dir; return their paths."""

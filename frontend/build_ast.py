@@ -10,7 +10,7 @@ from aerolang.frontend.syntax_errors import KEYWORDS, V2_KEYWORDS, keyword_as_na
 from aerolang.source import Span
 
 MAX_EXPONENT_DIGITS = 9
-UNIT_ONLY_LETTERS = frozenset("\u00b5\u03bc\u03a9")  # micro sign, Greek mu, ohm
+UNIT_ONLY_LETTERS = frozenset("\u00b5\u03bc\u03a9\u2126")  # micro sign, Greek mu, omega, ohm sign
 
 
 class SyntaxProblem(Exception):

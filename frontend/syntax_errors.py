@@ -1,5 +1,7 @@
 """Turn parse errors into E0001 messages in an engineer's words, not grammar-rule names."""
 
+import unicodedata
+
 from aerolang.frontend.lalr import UnexpectedToken
 from aerolang.frontend.lexing import BadCharacter, Token
 from aerolang.frontend.tables import Tables
@@ -164,8 +166,14 @@ _MISPLACED_KEYWORD_HELP = {
 
 
 def bad_character_message(err: BadCharacter) -> tuple[str, Span, str | None]:
-    """(message, span, optional help) for a character no token starts with."""
-    return f"unexpected character {err.char!r}", err.span, _character_help(err.char)
+    """(message, span, optional help) for a character no token starts with. Beyond ASCII the
+    code point and its Unicode name are shown: a look-alike (Cyrillic а for Latin a, the ohm
+    sign for omega) is otherwise invisible in the message."""
+    char = err.char
+    shown = repr(char)
+    if not char.isascii() or not char.isprintable():
+        shown += f" (U+{ord(char):04X} {unicodedata.name(char, 'unnamed character')})"
+    return f"unexpected character {shown}", err.span, _character_help(char)
 
 
 def unexpected_token_message(tables: Tables, err: UnexpectedToken) -> tuple[str, Span, str | None]:
@@ -218,12 +226,24 @@ def _character_help(char: str) -> str | None:
         return "write degrees as the unit deg, e.g. 90[deg]"
     if char in "\"'":
         return "AeroLang has no strings"
-    if char == "\r":
-        return "end lines with LF or CR LF; a CR alone does not end a line"
     if char == ";":
         return "statements end at the end of the line; no ';' is needed"
     if char in "{}":
         return "blocks end with END, not braces"
     if char == "&" or char == "|":
         return "use AND / OR"
+    letter = _look_alike(char)
+    if letter is not None:
+        return f"this looks like the ASCII letter '{letter}' but is not one; names are ASCII"
     return None
+
+
+def _look_alike(char: str) -> str | None:
+    """The ASCII letter a non-ASCII letter is drawn like, judged by its Unicode name (CYRILLIC
+    SMALL LETTER A, FULLWIDTH LATIN CAPITAL LETTER X)."""
+    if char.isascii():
+        return None
+    words = unicodedata.name(char, "").split()
+    if len(words) < 3 or words[-2] != "LETTER" or len(words[-1]) != 1:
+        return None
+    return words[-1].lower() if "SMALL" in words else words[-1]

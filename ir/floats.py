@@ -7,7 +7,12 @@ from fractions import Fraction
 
 
 def round_binary64(value: Fraction | float) -> float:
-    return float(value)  # correctly rounded (round-half-even) by CPython
+    """Correctly rounded (round-half-even) by CPython; beyond the largest binary64 the nearest
+    IEEE value is an infinity (CPython raises OverflowError instead)."""
+    try:
+        return float(value)
+    except OverflowError:
+        return math.inf if value > 0 else -math.inf
 
 
 def round_binary32(value: Fraction | float) -> float:

@@ -15,7 +15,7 @@ from functools import lru_cache
 from math import lcm
 
 from aerolang.ir import nodes
-from aerolang.ir.floats import round_binary32, to_binary32
+from aerolang.ir.floats import round_binary32, round_binary64, to_binary32
 from aerolang.ir.semantics import (
     float_div,
     i32_arith,
@@ -69,7 +69,7 @@ def round_to(value, t: Type):
             return (
                 to_binary32(value) if isinstance(value, float) else round_binary32(Fraction(value))
             )
-        return float(value)
+        return round_binary64(value)  # total: beyond binary64 is an infinity
     if isinstance(t, Int):
         return int(value)
     if isinstance(t, Bool):

@@ -176,9 +176,9 @@ def _signature(m: ModuleContext, info: ComponentInfo, p: ast.ProcDecl) -> ProcSi
         if isinstance(t, (Pool, List)):
             m.diags.error("E0203", "a PROC parameter must be a scalar", param.type.span)
             t = ERROR
-        params.append(ParamSig(param.name, t, m.snippet(param.type.span)))
+        params.append(ParamSig(param.name, t, type_text(param.type)))
     result = m.resolve_type(p.result, frozenset(unit_vars)) if p.result is not None else None
-    written = m.snippet(p.result.span) if p.result is not None else ""
+    written = type_text(p.result) if p.result is not None else ""
     return ProcSig(p.name, info.name, tuple(params), result, written, unit_vars, p.name_span)
 
 

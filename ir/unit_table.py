@@ -69,7 +69,9 @@ SCALED: dict[str, Unit] = {
     "psi": _LBF / _IN**2,
 }
 
-ALIASES = {"Ω": "ohm"}  # µ (and the Greek μ people type for it) are prefix spellings of u
+# Greek capital omega and the OHM SIGN (U+2126, which looks the same) both mean ohm; µ (and the
+# Greek μ people type for it) are prefix spellings of u.
+ALIASES = {"\u03a9": "ohm", "\u2126": "ohm"}
 
 PREFIXES: dict[str, int] = {
     "q": -30,

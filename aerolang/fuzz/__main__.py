@@ -4,7 +4,11 @@
    each mismatch shrunk and saved as a regression program;
 2. mutation mode: one injected unit error per mutant, the right E01xx code at the right line;
 3. front-end fuzzing: random bytes, token soup and mutated programs through `aerolangc check`,
-   plus 1 MB inputs.
+   plus 1 MB inputs;
+4. interval soundness: random I32 programs whose every value the interpreter computes must lie in
+   the interval the bounds proof gives it (intervals.py);
+5. text injection: every byte and hostile Unicode in every place text reaches generated code,
+   then random strings of them (injection.py).
 The figures are printed and, with --report, written as JSON.
 """
 
@@ -139,6 +143,24 @@ def frontend_phase(args) -> dict:
     }
 
 
+def intervals_phase(args) -> dict:
+    from aerolang.fuzz.intervals import campaign
+
+    figures = campaign(args.seed, args.interval_programs)
+    for v in figures["violations"][:20]:
+        print(f"INTERVAL {v[:300]}", flush=True)
+    return figures
+
+
+def injection_phase(args) -> dict:
+    from aerolang.fuzz.injection import campaign
+
+    figures = campaign(args.injection_strings, args.seed)
+    for failure in figures.failures[:20]:
+        print(f"INJECTION {failure[:300]}", flush=True)
+    return {"cases": figures.cases, "refused": figures.refused, "failures": figures.failures}
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(
         prog="python -m aerolang.fuzz",
@@ -153,6 +175,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--size", type=int, default=1, help="program size (0 small, 1 normal, 2 large)")
     p.add_argument("--mutation-programs", type=int, help="programs to mutate")
     p.add_argument("--inputs", type=int, help="front-end fuzz inputs")
+    p.add_argument("--interval-programs", type=int, help="programs for the interval campaign")
+    p.add_argument("--injection-strings", type=int, help="random strings for the injection one")
     p.add_argument("--engines", nargs="+", default=list(ENGINES), choices=ENGINES)
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--shrink-attempts", type=int, default=400)
@@ -167,6 +191,8 @@ def main(argv: list[str] | None = None) -> int:
         "steps": (100, 40),
         "mutation_programs": (200, 40),
         "inputs": (10000, 1500),
+        "interval_programs": (5000, 300),
+        "injection_strings": (3000, 200),
     }
     for name, (long_value, short_value) in defaults.items():
         if getattr(args, name) is None:
@@ -176,6 +202,8 @@ def main(argv: list[str] | None = None) -> int:
     report["differential"] = programs_phase(args)
     report["mutation"] = mutation_phase(args)
     report["frontend"] = frontend_phase(args)
+    report["intervals"] = intervals_phase(args)
+    report["injection"] = injection_phase(args)
     report["seconds"] = round(time.time() - start)
     d, m, f = report["differential"], report["mutation"], report["frontend"]
     print(
@@ -188,10 +216,19 @@ def main(argv: list[str] | None = None) -> int:
         f"mutation: {m['mutants']} mutants of {m['programs']} programs, {m['wrong']} wrong diagnostics; {m['by_kind']}"
     )
     print(f"front end: {f['inputs']} inputs, {f['problems']} problems; 1 MB: {f['big_inputs']}")
+    iv, inj = report["intervals"], report["injection"]
+    print(
+        f"intervals: {iv['programs']} programs, {iv['values_checked']} values checked, "
+        f"{len(iv['violations'])} outside their interval"
+    )
+    print(
+        f"injection: {inj['cases']} cases, {inj['refused']} refused, {len(inj['failures'])} failures"
+    )
     print(f"{report['seconds']} s")
     if args.report:
         Path(args.report).write_text(json.dumps(report, indent=2) + "\n")
     bad = d["rejected"] + d["mismatching"] + m["wrong"] + f["problems"]
+    bad += iv["rejected"] + len(iv["violations"]) + len(inj["failures"])
     return 1 if bad else 0
 
 

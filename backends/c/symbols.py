@@ -9,10 +9,13 @@ fields and locals are mangled by names.py. A PROC that never touches its compone
 from dataclasses import dataclass
 from math import lcm
 
-from aerolang.backends.c.names import mangle_all
+from aerolang.backends.c.names import is_reserved, mangle_all
 from aerolang.backends.c.operands import operands
 from aerolang.ir import nodes
 from aerolang.ir.walk import instructions
+
+from aerolang.diagnostics import Diagnostics, help_
+from aerolang.source import Span
 
 TICK_FIELD = "aero_tick"
 FAULT_FIELD = "aero_fault"
@@ -20,7 +23,35 @@ EMPTY_FIELD = "aero_empty"  # the member of a component without fields: C has no
 
 
 class CNameError(ValueError):
-    """Two generated C names would be equal; the message names both sources."""
+    """A generated C name that cannot be used: two would be equal (the message names both
+    sources), or C or the runtime already means something by it. `span` is the declaration."""
+
+    def __init__(self, message: str, span: Span | None = None):
+        super().__init__(message)
+        self.span = span
+
+
+# The C99 standard headers and the headers a cffi build includes: `<module>.h` in the output
+# directory, which is on the include path, would hide one of them (matched ignoring case, for
+# file systems that do).
+STANDARD_HEADERS = frozenset(
+    "assert complex ctype errno fenv float inttypes iso646 limits locale math setjmp signal "
+    "stdarg stdbool stddef stdint stdio stdlib string tgmath time wchar wctype "
+    "python pyconfig pyport patchlevel".split()
+)
+
+
+def check(module: nodes.Module, diags: Diagnostics) -> None:
+    """The C backend's restriction on names (E0400), reported before anything is written."""
+    try:
+        build(module)
+    except CNameError as err:
+        diags.error(
+            "E0400",
+            f"--target c: {err}",
+            err.span or module.span,
+            help_("rename it (section 9 fixes the C names of the public interface)"),
+        )
 
 
 @dataclass(frozen=True, slots=True)
@@ -77,37 +108,55 @@ def build(module: nodes.Module) -> ModuleSymbols:
     prefix = module.name
     owners: dict[str, str] = {}
 
-    def claim(c_name: str, what: str) -> str:
+    def claim(c_name: str, what: str, span: Span) -> str:
         if c_name in owners:
             raise CNameError(
-                f"the C name '{c_name}' of {what} is also the C name of {owners[c_name]}; "
-                "rename one of them"
+                f"the C name '{c_name}' of {what} is also the C name of {owners[c_name]}", span
+            )
+        if is_reserved(c_name):
+            raise CNameError(
+                f"the C name '{c_name}' of {what} is a name C, its standard headers or the "
+                "AeroLang runtime already define",
+                span,
             )
         owners[c_name] = what
         return c_name
 
-    if prefix == "aero" or prefix.startswith("aero_"):
+    if prefix.lower() == "aero" or prefix.lower().startswith("aero_"):
         raise CNameError(
-            f"MODULE {module.name}: the C backend reserves names starting with 'aero_' for its "
-            "runtime (aero_rt.h, aero_math.h, ...); rename the module"
+            f"MODULE {module.name}: names starting with 'aero_' (any case) belong to the C "
+            "runtime (aero_rt.h, aero_math.h, their guards AERO_RT_H, ...)",
+            module.span,
         )
-    claim(prefix, f"MODULE {module.name}")
-    module_init = claim(f"{prefix}_init", "the module's init function")
+    if prefix.lower() in STANDARD_HEADERS:
+        raise CNameError(
+            f"MODULE {module.name}: its header {prefix}.h would hide the standard header "
+            f"<{prefix.lower()}.h> that the generated code includes",
+            module.span,
+        )
+    claim(prefix, f"MODULE {module.name}", module.span)
+    # The header guard: the runtime's prefix keeps every source name off it (names.py mangles a
+    # field or local starting with AERO_, and a module name may not start with it), and GEN_ off
+    # the runtime's own guards (AERO_RT_H, AERO_MATH_H, ...).
+    guard = f"AERO_GEN_{module.name}_H"
+    module_init = claim(f"{prefix}_init", "the module's init function", module.span)
     spec_names = {}
     for comp in module.components:
         base = f"{prefix}_{comp.name}"
         spec_names[comp.name] = (
-            claim(f"{base}_t", f"the type of COMPONENT {comp.name}"),
-            claim(f"{base}_init", f"the init function of COMPONENT {comp.name}"),
-            claim(f"{base}_step", f"the step function of COMPONENT {comp.name}"),
+            claim(f"{base}_t", f"the type of COMPONENT {comp.name}", comp.span),
+            claim(f"{base}_init", f"the init function of COMPONENT {comp.name}", comp.span),
+            claim(f"{base}_step", f"the step function of COMPONENT {comp.name}", comp.span),
             {
-                loop.name: claim(f"{base}_step_{loop.name}", f"LOOP {comp.name}.{loop.name}")
+                loop.name: claim(
+                    f"{base}_step_{loop.name}", f"LOOP {comp.name}.{loop.name}", loop.span
+                )
                 for loop in comp.loops
             },
         )
     instances = {
         inst.name: InstanceSymbol(
-            claim(f"{prefix}_{inst.name}", f"INSTANCE {inst.name}"), inst.component
+            claim(f"{prefix}_{inst.name}", f"INSTANCE {inst.name}", inst.span), inst.component
         )
         for inst in module.instances
     }
@@ -115,9 +164,11 @@ def build(module: nodes.Module) -> ModuleSymbols:
     for comp in module.components:
         for proc in comp.procs:
             c_name = f"{prefix}_{comp.name}_{proc.name}"
-            while c_name in owners:
+            while c_name in owners or is_reserved(c_name):
                 c_name += "_"
-            proc_names[(comp.name, proc.name)] = claim(c_name, f"PROC {comp.name}.{proc.name}")
+            proc_names[(comp.name, proc.name)] = claim(
+                c_name, f"PROC {comp.name}.{proc.name}", proc.span
+            )
     effects = _Effects(module)
     components = {}
     for comp in module.components:
@@ -134,7 +185,8 @@ def build(module: nodes.Module) -> ModuleSymbols:
         if tick >= 2**32:
             raise CNameError(
                 f"the loop periods of COMPONENT {comp.name} repeat only after {tick} base ticks, "
-                "more than a 32-bit scheduler counter holds"
+                "more than a 32-bit scheduler counter holds",
+                comp.span,
             )
         components[comp.name] = ComponentSymbols(
             comp.name,
@@ -151,7 +203,7 @@ def build(module: nodes.Module) -> ModuleSymbols:
     return ModuleSymbols(
         module.name,
         f"{module.name}.h",
-        f"{module.name.upper()}_H",
+        guard,
         module_init,
         {c.name: c.value for c in module.consts},
         components,

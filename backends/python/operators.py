@@ -228,6 +228,8 @@ class Printer:
                 return binary(symbol, prec, a, b)
             # Wrapping modulo 2^32 commutes with + - *, so one wrap at the end of a chain suffices.
             return self.wrap(binary(symbol, prec, a.ring or a, b.ring or b))
+        if divisor is not None:  # the divisor as the generated code holds it, rounded once
+            divisor = float_const(divisor, t.bits, self.exact)
         if op == "div" and divisor in (None, 0):  # Python raises on a zero divisor; IEEE does not
             result = call(self.need("float_div"), [a, b])
         else:

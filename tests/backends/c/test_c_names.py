@@ -1,8 +1,7 @@
 """Names: C keywords, header names and the runtime's prefix are mangled; a PROC whose C name
 would equal a section-9 name is renamed; collisions that cannot be renamed are clear errors."""
 
-import pytest
-from aerolang.backends.c import emit, symbols
+from aerolang.backends.c import emit
 from c_support import STRICT, gcc
 
 from aerolang.compiler import compile_source
@@ -58,17 +57,20 @@ def test_awkward_names_compile_strict(tmp_path, toolchain):
     assert done.returncode == 0 and done.stderr == "", done.stderr
 
 
+def _c_errors(text: str) -> list[str]:
+    result = compile_source(text.encode(), "names.aero", "c")
+    return [f"{d.code} {d.message}" for d in result.diagnostics.sorted()]
+
+
 def test_colliding_section9_names_are_an_error():
-    module = _module(
+    """A diagnostic of --target c (E0400), never an exception out of the backend."""
+    (error,) = _c_errors(
         "MODULE m\nCOMPONENT B_step\n  LOOP run PERIOD 1[ms]\n  END\nEND\n"
         "COMPONENT B\n  LOOP init PERIOD 1[ms]\n  END\nEND\n"
     )
-    with pytest.raises(symbols.CNameError, match="m_B_step_init"):
-        symbols.build(module)
+    assert error.startswith("E0400") and "m_B_step_init" in error
 
 
 def test_runtime_prefix_is_reserved_for_modules():
-    with pytest.raises(symbols.CNameError, match="aero_"):
-        symbols.build(
-            _module("MODULE aero_math\nCOMPONENT C\n  LOOP run PERIOD 1[ms]\n  END\nEND\n")
-        )
+    (error,) = _c_errors("MODULE aero_math\nCOMPONENT C\n  LOOP run PERIOD 1[ms]\n  END\nEND\n")
+    assert error.startswith("E0400") and "aero_" in error

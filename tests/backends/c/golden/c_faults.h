@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef FAULTS_H
-#define FAULTS_H
+#ifndef AERO_GEN_faults_H
+#define AERO_GEN_faults_H
 
 #include "aero_rt.h"
 
@@ -34,4 +34,4 @@ void faults_Buffer_step_write(faults_Buffer_t *self);
 /* one base tick: every loop due at this tick, in order of increasing period */
 void faults_Buffer_step(faults_Buffer_t *self);
 
-#endif /* FAULTS_H */
+#endif /* AERO_GEN_faults_H */

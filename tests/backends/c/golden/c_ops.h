@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef OPS_H
-#define OPS_H
+#ifndef AERO_GEN_ops_H
+#define AERO_GEN_ops_H
 
 #include "aero_rt.h"
 
@@ -80,4 +80,4 @@ void ops_Functions_step_run(ops_Functions_t *self);
 /* one base tick: every loop due at this tick, in order of increasing period */
 void ops_Functions_step(ops_Functions_t *self);
 
-#endif /* OPS_H */
+#endif /* AERO_GEN_ops_H */

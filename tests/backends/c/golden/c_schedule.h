@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef SCHEDULE_H
-#define SCHEDULE_H
+#ifndef AERO_GEN_schedule_H
+#define AERO_GEN_schedule_H
 
 #include "aero_rt.h"
 
@@ -37,4 +37,4 @@ void schedule_Tasks_step_slow(schedule_Tasks_t *self);
 /* one base tick: every loop due at this tick, in order of increasing period */
 void schedule_Tasks_step(schedule_Tasks_t *self);
 
-#endif /* SCHEDULE_H */
+#endif /* AERO_GEN_schedule_H */

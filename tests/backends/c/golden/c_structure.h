@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef STRUCTURE_H
-#define STRUCTURE_H
+#ifndef AERO_GEN_structure_H
+#define AERO_GEN_structure_H
 
 #include "aero_rt.h"
 
@@ -75,4 +75,4 @@ extern structure_Filter_t structure_filter;
 /* initialises the INSTANCEs above */
 void structure_init(void);
 
-#endif /* STRUCTURE_H */
+#endif /* AERO_GEN_structure_H */

@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef CONVERSIONS_H
-#define CONVERSIONS_H
+#ifndef AERO_GEN_conversions_H
+#define AERO_GEN_conversions_H
 
 #include "aero_rt.h"
 
@@ -38,4 +38,4 @@ void conversions_AirData_step_sample(conversions_AirData_t *self);
 /* one base tick: every loop due at this tick, in order of increasing period */
 void conversions_AirData_step(conversions_AirData_t *self);
 
-#endif /* CONVERSIONS_H */
+#endif /* AERO_GEN_conversions_H */

@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef MORPHING_WING_H
-#define MORPHING_WING_H
+#ifndef AERO_GEN_morphing_wing_H
+#define AERO_GEN_morphing_wing_H
 
 #include "aero_rt.h"
 
@@ -113,4 +113,4 @@ extern morphing_wing_MorphingWingController_t morphing_wing_controller;
 /* initialises the INSTANCEs above */
 void morphing_wing_init(void);
 
-#endif /* MORPHING_WING_H */
+#endif /* AERO_GEN_morphing_wing_H */

@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef MULTIRATE_H
-#define MULTIRATE_H
+#ifndef AERO_GEN_multirate_H
+#define AERO_GEN_multirate_H
 
 #include "aero_rt.h"
 
@@ -43,4 +43,4 @@ extern multirate_Attitude_t multirate_attitude;
 /* initialises the INSTANCEs above */
 void multirate_init(void);
 
-#endif /* MULTIRATE_H */
+#endif /* AERO_GEN_multirate_H */

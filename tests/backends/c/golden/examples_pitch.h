@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef PITCH_H
-#define PITCH_H
+#ifndef AERO_GEN_pitch_H
+#define AERO_GEN_pitch_H
 
 #include "aero_rt.h"
 
@@ -40,4 +40,4 @@ extern pitch_PitchPI_t pitch_pitch_loop;
 /* initialises the INSTANCEs above */
 void pitch_init(void);
 
-#endif /* PITCH_H */
+#endif /* AERO_GEN_pitch_H */

@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef BREAKS_H
-#define BREAKS_H
+#ifndef AERO_GEN_breaks_H
+#define AERO_GEN_breaks_H
 
 #include "aero_rt.h"
 
@@ -35,4 +35,4 @@ void breaks_Search_step_fill(breaks_Search_t *self);
 /* one base tick: every loop due at this tick, in order of increasing period */
 void breaks_Search_step(breaks_Search_t *self);
 
-#endif /* BREAKS_H */
+#endif /* AERO_GEN_breaks_H */

@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef EXACT32_H
-#define EXACT32_H
+#ifndef AERO_GEN_exact32_H
+#define AERO_GEN_exact32_H
 
 #include "aero_rt.h"
 
@@ -43,4 +43,4 @@ void exact32_Filter_step_run(exact32_Filter_t *self);
 /* one base tick: every loop due at this tick, in order of increasing period */
 void exact32_Filter_step(exact32_Filter_t *self);
 
-#endif /* EXACT32_H */
+#endif /* AERO_GEN_exact32_H */

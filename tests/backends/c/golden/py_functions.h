@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef FUNCTIONS_H
-#define FUNCTIONS_H
+#ifndef AERO_GEN_functions_H
+#define AERO_GEN_functions_H
 
 #include "aero_rt.h"
 
@@ -68,4 +68,4 @@ float64_t functions_Math_cube_root(float64_t x);
 /* PROC norm_squared(a: F64, b: F64) -> F64 */
 float64_t functions_Math_norm_squared(float64_t a, float64_t b);
 
-#endif /* FUNCTIONS_H */
+#endif /* AERO_GEN_functions_H */

@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef INTEGERS_H
-#define INTEGERS_H
+#ifndef AERO_GEN_integers_H
+#define AERO_GEN_integers_H
 
 #include "aero_rt.h"
 
@@ -58,4 +58,4 @@ int32_t integers_Arith_small(void);
 /* PROC counter_wraps(start: I32, steps: I32) -> I32 */
 int32_t integers_Arith_counter_wraps(int32_t start, int32_t steps);
 
-#endif /* INTEGERS_H */
+#endif /* AERO_GEN_integers_H */

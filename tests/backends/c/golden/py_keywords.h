@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef KEYWORDS_H
-#define KEYWORDS_H
+#ifndef AERO_GEN_keywords_H
+#define AERO_GEN_keywords_H
 
 #include "aero_rt.h"
 
@@ -58,4 +58,4 @@ extern keywords_lambda_t keywords_True;
 /* initialises the INSTANCEs above */
 void keywords_init(void);
 
-#endif /* KEYWORDS_H */
+#endif /* AERO_GEN_keywords_H */

@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef LOGIC_H
-#define LOGIC_H
+#ifndef AERO_GEN_logic_H
+#define AERO_GEN_logic_H
 
 #include "aero_rt.h"
 
@@ -60,4 +60,4 @@ void logic_Flow_step_run(logic_Flow_t *self);
 /* one base tick: every loop due at this tick, in order of increasing period */
 void logic_Flow_step(logic_Flow_t *self);
 
-#endif /* LOGIC_H */
+#endif /* AERO_GEN_logic_H */

@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef RATES_H
-#define RATES_H
+#ifndef AERO_GEN_rates_H
+#define AERO_GEN_rates_H
 
 #include "aero_rt.h"
 
@@ -48,4 +48,4 @@ extern rates_Scheduler_t rates_scheduler;
 /* initialises the INSTANCEs above */
 void rates_init(void);
 
-#endif /* RATES_H */
+#endif /* AERO_GEN_rates_H */

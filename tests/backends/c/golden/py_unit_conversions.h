@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef UNIT_CONVERSIONS_H
-#define UNIT_CONVERSIONS_H
+#ifndef AERO_GEN_unit_conversions_H
+#define AERO_GEN_unit_conversions_H
 
 #include "aero_rt.h"
 
@@ -41,4 +41,4 @@ void unit_conversions_Converter_step_convert(unit_conversions_Converter_t *self)
 /* one base tick: every loop due at this tick, in order of increasing period */
 void unit_conversions_Converter_step(unit_conversions_Converter_t *self);
 
-#endif /* UNIT_CONVERSIONS_H */
+#endif /* AERO_GEN_unit_conversions_H */

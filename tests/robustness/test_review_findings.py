@@ -1,0 +1,228 @@
+"""Issue 12's review findings other than the bounds proof (test_interval_soundness.py) and the
+injection of text into generated code (test_injection.py): each reproducer, and its siblings."""
+
+import importlib.util
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from aerolang.backends.python.emit import ModuleEmitter, emit_module
+
+from aerolang.compiler import compile_source
+from aerolang.diagnostics import Diagnostic, note, render_text
+from aerolang.fuzz.differential import InterpreterEngine, c_engine
+from aerolang.source import SourceFile, Span
+
+
+def cli(tmp_path: Path, source: str | bytes, *args: str, name: str = "t.aero"):
+    path = tmp_path / name
+    path.write_bytes(source.encode() if isinstance(source, str) else source)
+    return subprocess.run(
+        [sys.executable, "-m", "aerolang.cli", str(path), *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+
+
+def errors(source: str, target: str | None = None) -> list[tuple[str, int]]:
+    result = compile_source(source.encode(), "t.aero", target)
+    return [(d.code, d.span.line) for d in result.diagnostics.sorted() if d.severity == "error"]
+
+
+def python_object(module, tmp_path: Path, exact: bool, component: str = "C"):
+    (path,) = emit_module(module, tmp_path / ("exact" if exact else "fast"), exact=exact)
+    spec = importlib.util.spec_from_file_location(f"_rf_{exact}_{id(module)}", path)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = mod
+    try:
+        spec.loader.exec_module(mod)
+    finally:
+        del sys.modules[spec.name]
+    return getattr(mod, ModuleEmitter(module, exact).module_scope[component])()
+
+
+# --- finding 13: diagnostics never drive the terminal ---------------------------------------------
+
+
+def test_control_characters_in_messages_notes_and_file_names_are_escaped():
+    source = SourceFile("a\x1b[2Jb\x07.aero", "MODULE t\n")
+    diag = Diagnostic(
+        "E0001",
+        "bad \x1b]0;title\x07 here\u202e",
+        Span(1, 1, 1, 2),
+        (note("see \x1b[31mred\x1b[0m", Span(1, 1, 1, 2)),),
+    )
+    text = render_text(diag, source)
+    assert all(ch.isprintable() or ch == "\n" for ch in text), ascii(text)
+    assert "\\x1b[2J" in text and "\\x07" in text and "\\u202e" in text
+
+
+def test_a_bidirectional_override_in_the_source_line_is_not_shown_raw(tmp_path):
+    (tmp_path / "t.aero").write_text("MODULE t\nCONST X: F64 = 1.0 \u202e\n")
+    done = subprocess.run(
+        [sys.executable, "-m", "aerolang.cli", "check", str(tmp_path / "t.aero")],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert done.returncode == 1 and "\u202e" not in done.stderr
+    assert "U+202E RIGHT-TO-LEFT OVERRIDE" in done.stderr
+
+
+# --- finding 17: look-alikes, the ohm sign, CR-only line ends -----------------------------------
+
+
+def test_the_ohm_sign_means_ohm():
+    source = "MODULE t\nCONST R: F64@ohm = (1.0[k\u2126] TO ohm) + 2.0[\u2126] + 2.0[\u03a9]\n"
+    result = compile_source(source.encode(), "t.aero")
+    assert result.ok, [d.message for d in result.diagnostics.items]
+    assert result.module.consts[0].value.value == 1004
+
+
+def test_a_look_alike_letter_shows_its_code_point():
+    result = compile_source(
+        "MODULE t\nCONST X: F64 = 1.0\nCONST \u0430: F64 = 1.0\n".encode(), "t.aero"
+    )
+    (d,) = result.diagnostics.items
+    assert d.code == "E0001" and "U+0430 CYRILLIC SMALL LETTER A" in d.message
+    assert "ASCII letter 'a'" in d.notes[0].message
+
+
+# --- finding 5: a divisor that rounds to zero ---------------------------------------------------
+
+DIVISIONS = """MODULE t
+CONST TINY: F32 = 1e-50
+CONST TINY64: F64 = 1e-400
+COMPONENT C
+  INPUT x: F32
+  INPUT d: F64
+  OUTPUT a: F32 = 0
+  OUTPUT b: F64 = 0
+  OUTPUT c: F32 = 0
+  OUTPUT e: F64 = 0
+  OUTPUT n: F64 = 0
+  LOOP l PERIOD 1[s]
+    a = x / 1e-50
+    b = d / 1e-400
+    c = x / TINY
+    e = d / TINY64
+    n = (d - d) / 1e-400
+  END
+END
+"""
+
+
+@pytest.mark.parametrize("engine", ["interpreter", "py", "py --exact", "c-O2"])
+def test_a_divisor_that_rounds_to_zero_gives_inf_in_every_engine(tmp_path, engine):
+    """Was ZeroDivisionError in Python (F32 --exact, F64 both modes) where C gives inf."""
+    module = compile_source(DIVISIONS.encode(), "t.aero", "c").module
+    inputs = {"x": 2.0, "d": -3.0}
+    if engine.startswith("py"):
+        obj = python_object(module, tmp_path, engine.endswith("--exact"))
+        for k, v in inputs.items():
+            setattr(obj, k, v)
+        obj.step()
+        read = lambda name: getattr(obj, name)  # noqa: E731
+    else:
+        runner = (
+            InterpreterEngine(module)
+            if engine == "interpreter"
+            else c_engine(module, "-O2", tmp_path)
+        )
+        obj = runner.new("C")
+        for k, v in inputs.items():
+            runner.write(obj, k, v)
+        runner.step(obj)
+        read = lambda name: runner.read(obj, (name,))  # noqa: E731
+    got = {name: read(name) for name in ("a", "b", "c", "e", "n")}
+    expected_exact = {"a": float("inf"), "b": float("-inf"), "c": float("inf"), "e": float("-inf")}
+    if engine == "py":  # F32 in binary64: 1e-50 is not zero there
+        expected_exact |= {"a": 2e50, "c": 2e50}
+    for name, value in expected_exact.items():
+        assert got[name] == pytest.approx(value), (name, got)
+    assert got["n"] != got["n"]  # 0 / 0 is NaN
+
+
+# --- finding 6: valid input never ends in an internal error ---------------------------------------
+
+
+@pytest.mark.parametrize(
+    "source, line",
+    [
+        (
+            "MODULE t\nCOMPONENT B\n  OUTPUT y: F32 = 0\n  LOOP init PERIOD 1[s]\n    y = y + 1.0\n"
+            "  END\nEND\nCOMPONENT B_step\n  OUTPUT z: F32 = 0\nEND\n",
+            8,
+        ),
+        (
+            "MODULE t\nCOMPONENT A\n  OUTPUT z: F32 = 0\nEND\nCOMPONENT B\n  OUTPUT y: F32 = 0\n"
+            "  LOOP init PERIOD 1[s]\n    y = y + 1.0\n  END\nEND\nINSTANCE B_step_init: A()\n",
+            11,
+        ),
+        ("MODULE aero_x\nCOMPONENT B\n  OUTPUT y: F32 = 0\nEND\n", 1),
+        ("MODULE AERO_RT\nCOMPONENT B\n  OUTPUT y: F32 = 0\nEND\n", 1),
+        ("MODULE INT32\nCOMPONENT C\n  OUTPUT y: F32 = 0\nEND\nINSTANCE MAX: C()\n", 5),
+        ("MODULE UINT8\nCOMPONENT C\n  OUTPUT y: F32 = 0\nEND\nINSTANCE MAX: C()\n", 5),
+    ],
+)
+def test_c_name_clashes_are_diagnostics(tmp_path, source, line):
+    assert errors(source, "c") == [("E0400", line)]
+    done = cli(tmp_path, source, "--target", "c", "-o", str(tmp_path / "out"))
+    assert done.returncode == 1 and "error[E0400]" in done.stderr, done.stderr
+    assert errors(source, "py") == []  # Python has no such names
+
+
+@pytest.mark.parametrize("name", ["math", "stdint", "float", "stdbool", "string", "Math", "Python"])
+def test_a_module_named_like_a_standard_header_is_refused_for_c(name):
+    """Was exit 0, then the generated <name>.h hid the system header and the build failed."""
+    source = f"MODULE {name}\nCOMPONENT C\n  OUTPUT y: F32 = 0\n  LOOP l PERIOD 1[s]\n    y = y + 1.0\n  END\nEND\n"
+    assert errors(source, "c") == [("E0400", 1)]
+
+
+@pytest.mark.parametrize(
+    "decls",
+    [
+        "COMPONENT C\n  OUTPUT H: F32 = 0\n  LOOP l PERIOD 1[s]\n    LET M_H: F32 = 1.0\n    H = M_H\n  END\nEND\nINSTANCE M_H_: C()\n",
+        "COMPONENT C\n  OUTPUT M_H: F32 = 0\n  OUTPUT AERO_GEN_M_H: F32 = 0\nEND\nINSTANCE H: C()\n",
+    ],
+)
+def test_names_like_the_header_guard_build(tmp_path, decls):
+    """Was a broken build after exit 0: MODULE M with a name H or M_H met the guard M_H."""
+    done = cli(tmp_path, "MODULE M\n" + decls, "--target", "c", "-o", str(tmp_path / "out"))
+    assert done.returncode == 0, done.stderr
+    built = subprocess.run(
+        ["gcc", "-std=c99", "-Wall", "-Werror", "-c", "M.c", "-o", "M.o"],
+        cwd=tmp_path / "out",
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert built.returncode == 0, built.stderr
+
+
+HUGE_UNITS = """MODULE t
+UNIT big = 1e300*m
+CONST X: F64@m^1000 = 1.0[big^1000] TO m^1000
+COMPONENT B
+  INPUT x: F64@big^1000
+  OUTPUT y: F64@m^1000 = 0
+  LOOP l PERIOD 1[s]
+    y = x TO m^1000
+  END
+END
+"""
+
+
+@pytest.mark.parametrize("target", ["py", "c"])
+def test_a_conversion_factor_beyond_binary64_is_infinite(tmp_path, target):
+    """Was OverflowError (exit 3): the factor (1e300)^1000 rounds to inf, as IEEE rounds it."""
+    done = cli(tmp_path, HUGE_UNITS, "--target", target, "-o", str(tmp_path / "out"))
+    assert done.returncode == 0, done.stderr
+    module = compile_source(HUGE_UNITS.encode(), "t.aero", target).module
+    ref = InterpreterEngine(module)
+    obj = ref.new("B")
+    ref.write(obj, "x", 2.0)
+    ref.step(obj)
+    assert ref.read(obj, ("y",)) == float("inf")
