@@ -50,7 +50,7 @@ bench: install toolchain
 
 # Cortex-M code size and worst-case stack of every example's generated C
 report: install toolchain
-	$(PY) -m aerolang.backends.c.report examples/*.aero
+	$(PY) -m aerolang.toolchain.report examples/*.aero
 
 # Peer codes for the aerodynamic comparison live outside the runtime dependencies.
 VALIDATE_VENV := .venv-validate

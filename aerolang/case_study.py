@@ -45,7 +45,7 @@ def python_controller(exact: bool):
 
 
 def c_controller(out: Path):
-    from aerolang.backends.c.loader import load_module
+    from aerolang.toolchain.loader import load_module
 
     loaded = load_module(compiled_module("c"), opt="-O2", cache_dir=out / "c-build")
     return getattr(loaded, COMPONENT)()

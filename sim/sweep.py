@@ -266,7 +266,7 @@ def make_controller(build: ControllerBuild, overrides: dict[str, Any]) -> object
     cls = _BUILT.get(build.key)
     if cls is None:
         if build.c_module is not None:
-            from aerolang.backends.c.loader import load_module
+            from aerolang.toolchain.loader import load_module
 
             cache = Path(os.environ.get("TMPDIR", "/tmp")) / f"aerolang-sweep-{os.getuid()}"
             cls = getattr(load_module(build.c_module, opt="-O2", cache_dir=cache), build.component)

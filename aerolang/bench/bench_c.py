@@ -19,9 +19,10 @@ import tempfile
 import time
 from pathlib import Path
 
-from aerolang.backends.c import emit, loader
+from aerolang.backends.c import emit
 from aerolang.bench.bench_compiler import generated_program
 from aerolang.compiler import compile_source
+from aerolang.toolchain import loader
 
 ROOT = Path(__file__).resolve().parents[2]
 PITCH = ROOT / "examples" / "pitch.aero"
@@ -157,7 +158,7 @@ def step_ratio(work: Path) -> dict:
 
 def _cortexm_sizes(work: Path) -> dict:
     """Code bytes of both step functions for the Cortex-M4F (-O2, hard float)."""
-    from aerolang.backends.c import cortexm
+    from aerolang.toolchain import cortexm
 
     sizes = {}
     for name, fn in (("pitch.c", "pitch_PitchPI_step"), ("hand.c", "hand_pi_step")):

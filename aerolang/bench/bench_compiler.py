@@ -79,6 +79,10 @@ _CHECK_WITH_PEAK = (
 )
 
 
+# The robustness goal for any 1 MB input (the tests keep only a hang guard: no timing in `make test`).
+ONE_MEGABYTE_GOAL_S = 5.0
+
+
 def one_megabyte_rows(tmp: Path, repeat: int = 3) -> list[str]:
     from aerolang.fuzz.frontend import big_inputs
 
@@ -98,9 +102,10 @@ def one_megabyte_rows(tmp: Path, repeat: int = 3) -> list[str]:
             times.append(time.perf_counter() - start)
             peaks.append(int(done.stdout.split()[-1]))
         lines = data.count(b"\n")
+        median = statistics.median(times)
         rows.append(
-            f"| {shape} | {len(data):,} bytes, {lines:,} lines | {statistics.median(times):.2f} | "
-            f"{max(peaks) // 1024} |"
+            f"| {shape} | {len(data):,} bytes, {lines:,} lines | {median:.2f} | "
+            f"{max(peaks) // 1024} | {'yes' if median <= ONE_MEGABYTE_GOAL_S else 'NO'} |"
         )
     return rows
 
@@ -149,8 +154,8 @@ def main() -> None:
         "",
         "1 MB programs of `aerolang.fuzz.frontend.big_inputs` (robustness target: under 5 s):",
         "",
-        "| program | size | aerolangc check [s] | peak memory [MB] |",
-        "| --- | --- | --- | --- |",
+        f"| program | size | aerolangc check [s] | peak memory [MB] | within {ONE_MEGABYTE_GOAL_S:g} s |",
+        "| --- | --- | --- | --- | --- |",
         *big,
     ]
     text = "\n".join(table)

@@ -19,8 +19,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from aerolang.backends.c import cortexm
 from aerolang.ir import portable_math as pm
+from aerolang.toolchain import cortexm
 
 REPO = Path(__file__).resolve().parents[2]
 RUNTIME = REPO / "runtime_c"

@@ -8,7 +8,6 @@ runs interleaved so that drift in the machine's speed hits both. Target: generat
 Results go to docs/bench-python.md.
 """
 
-import importlib.util
 import statistics
 import sys
 import tempfile
@@ -17,6 +16,7 @@ from pathlib import Path
 
 from aerolang.backends.python.emit import emit_module
 from aerolang.compiler import compile_source
+from aerolang.toolchain.generated import import_file
 
 REPO = Path(__file__).resolve().parents[2]
 STEPS = 20_000
@@ -119,10 +119,7 @@ def generated(source: str, out: Path, exact: bool):
     (path,) = emit_module(
         result.module, out / ("exact" if exact else "default") / Path(source).stem, exact=exact
     )
-    spec = importlib.util.spec_from_file_location(f"bench_{path.stem}_{int(exact)}", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return import_file(path, f"bench_{path.stem}_{int(exact)}", keep=False)
 
 
 def per_step(obj, steps: int) -> float:

@@ -6,13 +6,11 @@ C backend built with gcc at -O0 and -O2 and loaded through cffi. An engine whose
 installed is skipped and reported as such, never silently counted as agreeing.
 """
 
-import importlib.util
 import math
 import os
 import random
 import signal
 import struct
-import sys
 import tempfile
 import threading
 from contextlib import contextmanager
@@ -24,6 +22,7 @@ from aerolang.ir import nodes
 from aerolang.ir.floats import to_binary32
 from aerolang.ir.interpreter import Instance, Interpreter, InterpreterError
 from aerolang.ir.types import Bool, Float, Int, Pool
+from aerolang.toolchain.generated import import_file
 
 ENGINES = ("py", "c-O0", "c-O2")
 SPECIAL_FLOATS = (0.0, -0.0, math.inf, -math.inf, math.nan, 1e38, -3.4e38, 1e-40, 1e300, 5e-324)
@@ -222,20 +221,14 @@ def python_engine(module: nodes.Module, workdir: Path) -> ObjectEngine:
     out.mkdir(parents=True, exist_ok=True)
     (path,) = emit_module(module, out, exact=True)
     name = f"_aerofuzz_{module.name}_{abs(hash(str(workdir))) % 10**8}"
-    spec = importlib.util.spec_from_file_location(name, path)
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[name] = mod
-    try:
-        spec.loader.exec_module(mod)
-    finally:
-        del sys.modules[name]
+    mod = import_file(path, name, keep=False)
     return _with_components(ObjectEngine("py", mod, ModuleEmitter(module, exact=True)), module)
 
 
 def c_engine(module: nodes.Module, opt: str, cache_dir: Path) -> ObjectEngine:
     try:
-        from aerolang.backends.c.loader import load_module
         from aerolang.backends.python.emit import ModuleEmitter
+        from aerolang.toolchain.loader import load_module
     except ImportError as err:
         raise Unavailable(f"C loader not installed ({err})") from None
     with _quiet_stderr():  # gcc's warnings about generated code are the C backend's to judge

@@ -3,11 +3,12 @@ cover each function's whole domain and its hard cases, bit comparison and ulp er
 
 from __future__ import annotations
 
-import importlib.util
 import math
 from pathlib import Path
 
 import numpy as np
+
+from aerolang.toolchain.generated import import_file
 
 REPO = Path(__file__).resolve().parents[2]
 RUNTIME_DIR = REPO / "runtime_c"
@@ -79,9 +80,7 @@ def build_host_math(build_dir: Path):
         extra_compile_args=["-std=c99", "-O2", "-ffp-contract=off"],
     )
     so_path = ffi.compile(tmpdir=str(build_dir))
-    spec = importlib.util.spec_from_file_location("_aero_math_host", so_path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)  # type: ignore[union-attr]
+    module = import_file(so_path, "_aero_math_host")
     return module.ffi, module.lib
 
 

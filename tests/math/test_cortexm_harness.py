@@ -1,10 +1,11 @@
-"""The bare-metal harness itself (backends/c/arm + backends/c/cortexm.py): exit codes, the
+"""The bare-metal harness itself (aerolang/toolchain/arm + aerolang/toolchain/cortexm.py): exit codes, the
 fault handler, semihosting output, timeouts, size reports and clear build errors."""
 
 from pathlib import Path
 
 import pytest
-from aerolang.backends.c import cortexm
+
+from aerolang.toolchain import cortexm
 
 CPUS = ("cortex-m4", "cortex-m3", "cortex-m7")
 

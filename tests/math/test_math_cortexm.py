@@ -7,7 +7,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from aerolang.backends.c import cortexm
 from aerolang.ir import portable_math as pm
 from math_support import (
     ALL64,
@@ -21,6 +20,8 @@ from math_support import (
     unary_args,
     unary_args_f32,
 )
+
+from aerolang.toolchain import cortexm
 
 HERE = Path(__file__).resolve().parent
 COUNT = 1024  # per function and precision (20 x 1024 calls per run; the vectors fill 147 KB of the 256 KB flash)

@@ -10,8 +10,9 @@ import sys
 from pathlib import Path
 
 import pytest
-from aerolang.backends.c import cortexm
 from math_support import RUNTIME_DIR, STRICT_CFLAGS
+
+from aerolang.toolchain import cortexm
 
 REPO = RUNTIME_DIR.parent
 ADDONS = Path("/usr/lib/x86_64-linux-gnu/cppcheck/addons")

@@ -2,9 +2,7 @@
 finding 1): the interval of every I32 operand and result contains every value it takes, and the
 two reproducers of the unsound clamp rule, run in the generated code."""
 
-import importlib.util
 import random
-import sys
 from pathlib import Path
 
 import pytest
@@ -15,6 +13,7 @@ from hypothesis import strategies as st
 from aerolang.compiler import compile_source
 from aerolang.fuzz import intervals
 from aerolang.fuzz.differential import InterpreterEngine, c_engine
+from aerolang.toolchain.generated import import_file
 
 
 @settings(
@@ -112,13 +111,7 @@ END
 
 def _python_module(module, tmp_path: Path, exact: bool):
     (path,) = emit_module(module, tmp_path / ("exact" if exact else "fast"), exact=exact)
-    spec = importlib.util.spec_from_file_location(f"_iv_{exact}", path)
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = mod
-    try:
-        spec.loader.exec_module(mod)
-    finally:
-        del sys.modules[spec.name]
+    mod = import_file(path, f"_iv_{exact}", keep=False)
     return mod, ModuleEmitter(module, exact).module_scope["C"]
 
 

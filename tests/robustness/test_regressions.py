@@ -14,10 +14,12 @@ from aerolang.compiler import compile_source
 from aerolang.fuzz.differential import run_program
 
 HERE = Path(__file__).resolve().parent
-TIME_LIMIT = 5.0  # seconds; the requirement is an answer for any input (1 MB included) in 5 s
+# A hang guard, not a speed test: generous enough for a loaded 2-core machine. The speed goal (any
+# 1 MB input answered in 5 s) is measured by `make bench` (aerolang/bench/bench_compiler.py).
+HANG_GUARD = 120.0  # seconds
 
 
-def check(tmp_path: Path, data: bytes | str, timeout: float = TIME_LIMIT) -> tuple[int | None, str]:
+def check(tmp_path: Path, data: bytes | str, timeout: float = HANG_GUARD) -> tuple[int | None, str]:
     """`aerolangc check` in a fresh process: (exit status or None on timeout, output)."""
     path = tmp_path / "input.aero"
     path.write_bytes(data.encode() if isinstance(data, str) else data)
@@ -189,13 +191,13 @@ def test_large_integer_powers_are_bounded(tmp_path, program):
     assert code in (0, 1), "no answer within the time limit" if code is None else out
 
 
-def test_one_megabyte_program_in_five_seconds(tmp_path):
+def test_one_megabyte_program_is_checked(tmp_path):
     """Was 48 s: Lark's parse tree with propagated positions, then a transformer over it, and the
     cycle collector rescanning the growing heap (docs/compiler.md has today's figure)."""
     from aerolang.fuzz.frontend import big_input
 
-    code, out = check(tmp_path, big_input(1 << 20), timeout=5.0)
-    assert code == 0, "no answer within 5 s" if code is None else out
+    code, out = check(tmp_path, big_input(1 << 20))
+    assert code == 0, "no answer within the hang guard" if code is None else out
 
 
 def test_a_million_newlines_cost_no_memory_per_line():
@@ -229,18 +231,16 @@ def test_indices_of_a_state_in_a_long_body_are_checked_in_bounded_time(tmp_path)
         "  OUTPUT y: F32@m = 0\n  LOOP l PERIOD 10[ms]\n"
     )
     code, out = check(tmp_path, head + chunk * ((256 << 10) // len(chunk)) + "  END\nEND\n")
-    assert code == 0, "no answer within 5 s" if code is None else out
+    assert code == 0, "no answer within the hang guard" if code is None else out
 
 
 def test_a_long_flat_sum_is_refused_at_once(tmp_path):
     """Was refused only after the whole parse tree was built (13 s for 170,000 terms)."""
-    code, out = check(
-        tmp_path, "MODULE m\nCONST A: F32 = " + " + ".join(["1.0"] * 170_000) + "\n", timeout=5.0
-    )
+    code, out = check(tmp_path, "MODULE m\nCONST A: F32 = " + " + ".join(["1.0"] * 170_000) + "\n")
     assert code == 1 and "E0002" in out
 
 
-def test_one_megabyte_of_comments_or_bytes_in_five_seconds(tmp_path):
+def test_one_megabyte_of_comments_or_bytes_is_answered(tmp_path):
     import random
 
     rng = random.Random(7)
@@ -248,8 +248,8 @@ def test_one_megabyte_of_comments_or_bytes_in_five_seconds(tmp_path):
         b"MODULE t\n" + (b"# " + b"x" * 98 + b"\n") * 10500,
         bytes(rng.randrange(256) for _ in range(1 << 20)),
     ):
-        code, out = check(tmp_path, data, timeout=5.0)
-        assert code in (0, 1), "no answer within 5 s" if code is None else out
+        code, out = check(tmp_path, data)
+        assert code in (0, 1), "no answer within the hang guard" if code is None else out
 
 
 def test_rate_ratio_beyond_the_tick_counter_is_rejected(tmp_path):

@@ -2,18 +2,16 @@
 with --exact, and the generated C loaded through cffi. Each engine is driven with the same
 `Run` calls, so a test states a behaviour once and checks it in every engine."""
 
-import importlib.util
 import itertools
 import math
 import struct
-import sys
 from pathlib import Path
 
-from aerolang.backends.c import loader
 from aerolang.backends.python.emit import ModuleEmitter, emit_module
 from aerolang.ir.interpreter import Interpreter
 
 from aerolang.compiler import compile_source
+from aerolang.toolchain import generated, loader
 
 _unique = itertools.count()
 
@@ -77,10 +75,7 @@ def _python(module, component: str, params: dict, work: Path) -> Run:
     out.mkdir(parents=True)
     (written,) = emit_module(module, out, exact=True)
     name = f"aero_v2_{module.name}_{next(_unique)}"
-    spec = importlib.util.spec_from_file_location(name, written)
-    loaded = importlib.util.module_from_spec(spec)
-    sys.modules[name] = loaded
-    spec.loader.exec_module(loaded)
+    loaded = generated.import_file(written, name)
     py = ModuleEmitter(module, exact=True)
     names = py.names[component]
     obj = getattr(loaded, py.module_scope[component])(**{names[k]: v for k, v in params.items()})

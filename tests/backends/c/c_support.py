@@ -1,18 +1,17 @@
 """Helpers of the C backend tests: the programs, compiling them with the real compiler, the
 strict gcc flags of the issue, and the builds of the back-to-back harness (host and Cortex-M)."""
 
-import importlib.util
 import itertools
 import subprocess
-import sys
 from functools import cache
 from pathlib import Path
 
-from aerolang.backends.c import cortexm, emit, harness
+from aerolang.backends.c import emit
 from aerolang.backends.python.emit import emit_module as emit_python
 from aerolang.ir import nodes
 
 from aerolang.compiler import compile_source
+from aerolang.toolchain import cortexm, generated, harness
 
 ROOT = Path(__file__).resolve().parents[3]
 GOLDEN = Path(__file__).resolve().parent / "golden"
@@ -79,11 +78,7 @@ def python_exact(path: Path, out_dir: Path):
     out_dir.mkdir(parents=True, exist_ok=True)
     (written,) = emit_python(result.module, out_dir, exact=True)
     name = f"aero_c_b2b_{path.stem}_{next(_unique)}"
-    spec = importlib.util.spec_from_file_location(name, written)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
-    spec.loader.exec_module(module)
-    return module
+    return generated.import_file(written, name)
 
 
 def python_object(loaded, module: nodes.Module, subject: harness.Subject):

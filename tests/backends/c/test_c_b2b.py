@@ -5,7 +5,6 @@ target of the bare-metal harness (M4F single-precision FPU, M3 soft float, M7 do
 FPU)."""
 
 import pytest
-from aerolang.backends.c import cortexm, harness, loader
 from c_support import (
     B2B_PROGRAMS,
     HARNESS_STEPS,
@@ -17,6 +16,8 @@ from c_support import (
     run_cortexm_harness,
     run_host_harness,
 )
+
+from aerolang.toolchain import cortexm, harness, loader
 
 _reference: dict = {}
 _sources: dict = {}

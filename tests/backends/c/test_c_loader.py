@@ -2,9 +2,10 @@
 and the defined behaviour of an out-of-range POOL index outside @EMBEDDED."""
 
 import pytest
-from aerolang.backends.c import loader
 from aerolang.backends.python.runtime import PoolIndexError
 from c_support import EXAMPLES, ROOT, compile_c, python_exact
+
+from aerolang.toolchain import loader
 
 FAULTS = ROOT / "tests" / "programs" / "c" / "faults.aero"
 STRUCTURE = ROOT / "tests" / "programs" / "c" / "structure.aero"

@@ -5,8 +5,10 @@ docs/misra-deviations.md."""
 import re
 
 import pytest
-from aerolang.backends.c import emit, misra
+from aerolang.backends.c import emit
 from c_support import ALL_PROGRAMS, ROOT, compile_c, generate, program_id
+
+from aerolang.toolchain import misra
 
 
 @pytest.mark.parametrize("path", ALL_PROGRAMS, ids=program_id)

@@ -4,11 +4,12 @@ constant AND/OR, comparisons of BOOLs with comparisons, sqrt() of a negative con
 expression). These seeds each found a problem once."""
 
 import pytest
-from aerolang.backends.c import emit, misra
+from aerolang.backends.c import emit
 from c_support import STRICT, gcc
 
 from aerolang.compiler import compile_source
 from aerolang.fuzz.generate import generate
+from aerolang.toolchain import misra
 
 
 @pytest.mark.parametrize("embedded", [True, False], ids=["embedded", "hosted"])

@@ -2,8 +2,9 @@
 along the call graph, and a call cycle is an error."""
 
 import pytest
-from aerolang.backends.c import report
 from c_support import EXAMPLES, ROOT, compile_c
+
+from aerolang.toolchain import report
 
 
 def test_report_covers_every_entry_point(toolchain):

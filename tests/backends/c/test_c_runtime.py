@@ -11,6 +11,8 @@ from aerolang.ir import semantics
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from aerolang.toolchain.generated import import_file
+
 I32 = st.integers(-(2**31), 2**31 - 1)
 EDGE_I32 = st.sampled_from([0, 1, -1, 2, -2, 7, -7, 2**31 - 1, -(2**31), -(2**31) + 1])
 F64 = st.floats(allow_nan=True, allow_infinity=True)
@@ -42,12 +44,7 @@ def rt(tmp_path_factory):
         extra_compile_args=["-std=c99", "-O2", "-ffp-contract=off", "-fno-wrapv"],
     )
     path = ffi.compile(tmpdir=str(work))
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("_aero_rt_test", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.lib
+    return import_file(path, "_aero_rt_test").lib
 
 
 def _same(a: float, b: float) -> bool:

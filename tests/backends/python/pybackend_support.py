@@ -1,14 +1,13 @@
 """Helpers shared by the Python backend tests: compile a program with the real compiler and
 import the generated module."""
 
-import importlib.util
 import itertools
-import sys
 from pathlib import Path
 
 from aerolang.backends.python.emit import emit_module
 
 from aerolang.compiler import compile_source
+from aerolang.toolchain import generated
 
 ROOT = Path(__file__).resolve().parents[3]
 PROGRAMS = ROOT / "tests" / "programs" / "py"
@@ -27,8 +26,4 @@ def compile_program(path: Path, out_dir: Path, exact: bool) -> Path:
 
 def import_file(path: Path):
     name = f"aero_test_{path.stem}_{next(_unique)}"
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
-    spec.loader.exec_module(module)
-    return module
+    return generated.import_file(path, name)

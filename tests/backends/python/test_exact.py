@@ -8,9 +8,9 @@ import struct
 
 import numpy as np
 import pytest
-from aerolang.ir import portable_math
 from aerolang.backends.python.emit import ModuleEmitter
 from aerolang.backends.python.runtime import Pool as PyPool
+from aerolang.ir import portable_math
 from aerolang.ir.types import Int, Pool
 from pybackend_support import PROGRAMS, ROOT, compile_program, import_file
 
@@ -137,7 +137,7 @@ C_PROGRAMS = [
 def test_bit_identical_to_the_c_backend(program, tmp_path):
     """Every component of the program, driven with the same inputs in Python --exact and in C:
     every field (INPUTs as stored, PARAMs, OUTPUTs, STATE) has the same bits after every step."""
-    from aerolang.backends.c.loader import load
+    from aerolang.toolchain.loader import load
 
     source = ROOT / program
     module = compile_source(source.read_bytes(), program, "c").module
@@ -174,7 +174,7 @@ def test_exact32_program_exists():
 def test_morphing_wing_controller_bit_identical_to_c_in_flight(tmp_path):
     """The case study's controller through valid readings, a sensor dropout (NaN) long enough to
     latch the fault, and recovery: the same bits as C at every step."""
-    from aerolang.backends.c.loader import load
+    from aerolang.toolchain.loader import load
 
     source = ROOT / "examples" / "morphing_wing.aero"
     py = import_file(compile_program(source, tmp_path, exact=True)).MorphingWingController()
@@ -201,7 +201,7 @@ def test_morphing_wing_controller_bit_identical_to_c_in_flight(tmp_path):
 
 @pytest.mark.skipif(shutil.which("gcc") is None, reason="the C backend's loader needs gcc")
 def test_proc_methods_called_from_python_round_their_arguments_as_c_does(tmp_path):
-    from aerolang.backends.c.loader import load
+    from aerolang.toolchain.loader import load
 
     source = ROOT / "examples" / "morphing_wing.aero"
     py = import_file(compile_program(source, tmp_path, exact=True))

@@ -1,6 +1,6 @@
 """Code size and stack report of a program's generated C on Cortex-M (`make report`):
 
-    python -m aerolang.backends.c.report FILE [--cpu cortex-m4|cortex-m3] [--opt -O2]
+    python -m aerolang.toolchain.report FILE [--cpu cortex-m4|cortex-m3] [--opt -O2]
 
 The generated file and the portable math are compiled with arm-none-eabi-gcc and the issue's
 flags plus -ffunction-sections, -fstack-usage and -fcallgraph-info=su. For each function: its code
@@ -19,10 +19,10 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from aerolang.backends.c import cortexm, emit
-
+from aerolang.backends.c import emit
 from aerolang.compiler import compile_source
 from aerolang.diagnostics import render_text
+from aerolang.toolchain import cortexm
 
 NODE = re.compile(r'node: \{ title: "(?P<name>[^"]+)" label: "(?P<label>[^"]*)"')
 EDGE = re.compile(r'edge: \{ sourcename: "(?P<src>[^"]+)" targetname: "(?P<dst>[^"]+)"')
@@ -173,7 +173,7 @@ def format_report(report: Report, title: str) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(
-        prog="python -m aerolang.backends.c.report",
+        prog="python -m aerolang.toolchain.report",
         description="Cortex-M code size and stack depth of a program's generated C.",
     )
     p.add_argument("files", nargs="+", metavar="FILE")

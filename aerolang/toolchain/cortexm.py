@@ -1,7 +1,7 @@
 """Build and run bare-metal C programs for Cortex-M under QEMU (the project's own harness).
 
 `build_elf` compiles any set of C sources (one of them defines `int main(void)`) with the
-harness in backends/c/arm (vector table, Reset_Handler, semihosting) for a Cortex-M4F
+harness in aerolang/toolchain/arm (vector table, Reset_Handler, semihosting) for a Cortex-M4F
 (single-precision FPU, binary64 in software; QEMU board mps2-an386), a Cortex-M3 (soft
 float, mps2-an385) or a Cortex-M7 with a double-precision FPU (mps2-an500). `run_qemu`
 runs the ELF with semihosting sent to a file chardev and returns main's return value and
