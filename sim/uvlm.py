@@ -32,6 +32,7 @@ from aerolang.sim.aero_ckernel import (
 )
 from aerolang.sim.aero_linalg import LUFactors, lu_factor, lu_solve
 from aerolang.sim.camber import max_camber
+from aerolang.sim.gust import GustSample
 from aerolang.sim.loads import AeroLoads, ElasticShape, check_flow
 from aerolang.sim.mesh import (
     Lattice,
@@ -150,15 +151,36 @@ class FreeWakeUVLM:
         return found
 
     def step(
-        self, dt: float, V: float, alpha: float, rho: float, elastic: ElasticShape | None = None
+        self,
+        dt: float,
+        V: float,
+        alpha: float,
+        rho: float,
+        elastic: ElasticShape | None = None,
+        gust: GustSample | None = None,
     ) -> AeroLoads:
         """Advance by dt at the given freestream; the loads are those at the end of the step."""
+        trial = self.trial(dt, V, alpha, rho, elastic, gust)
+        self.commit(trial)
+        return trial.loads
+
+    def trial(
+        self,
+        dt: float,
+        V: float,
+        alpha: float,
+        rho: float,
+        elastic: ElasticShape | None = None,
+        gust: GustSample | None = None,
+    ) -> Trial:
+        """The step by dt at this angle of attack and elastic shape, without advancing (see
+        trim_trial). A gust adds its velocity at the control points, the bound edges and the
+        free wake's nodes (the wake moves with the air)."""
         check_flow(V, alpha, rho)
         self._check_dt(dt)
-        stage = self._begin(self.system(elastic))
+        stage = self._begin(self.system(elastic), gust)
         loads, gamma = stage.loads(dt, V, alpha, rho)
-        self._finish(stage, dt, V, alpha, gamma)
-        return loads
+        return Trial(stage, loads, gamma, dt, V, alpha, self.time)
 
     def trim_step(
         self,
@@ -168,10 +190,11 @@ class FreeWakeUVLM:
         lift: float,
         elastic: ElasticShape | None = None,
         tolerance: float = 1e-9,
+        gust: GustSample | None = None,
     ) -> AeroLoads:
         """Advance by dt at the angle of attack for which the wing carries `lift` [N] at the end of
         the step (secant iteration on alpha; the wake and its velocities are computed once)."""
-        trial = self.trim_trial(dt, V, rho, lift, elastic, tolerance)
+        trial = self.trim_trial(dt, V, rho, lift, elastic, tolerance, gust)
         self.commit(trial)
         return trial.loads
 
@@ -183,6 +206,7 @@ class FreeWakeUVLM:
         lift: float,
         elastic: ElasticShape | None = None,
         tolerance: float = 1e-9,
+        gust: GustSample | None = None,
     ) -> Trial:
         """The trimmed step by dt on this elastic shape, without advancing: the wake is shed and
         held, so trials of several shapes (the aeroelastic iteration) see the same wake, and the
@@ -191,7 +215,7 @@ class FreeWakeUVLM:
         self._check_dt(dt)
         if not np.isfinite(lift):
             raise ValueError(f"required lift must be finite in N, got {lift!r}")
-        stage = self._begin(self.system(elastic))
+        stage = self._begin(self.system(elastic), gust)
         a0 = self._alpha_previous
         l0 = stage.loads(dt, V, a0, rho)
         a1 = a0 + np.radians(0.5)
@@ -225,7 +249,7 @@ class FreeWakeUVLM:
         if not np.isfinite(dt) or dt <= 0.0:
             raise ValueError(f"time step dt must be positive in s, got {dt!r}")
 
-    def _begin(self, system: WingSystem) -> _Stage:
+    def _begin(self, system: WingSystem, gust: GustSample | None = None) -> _Stage:
         trailing = system.lattice.rings[-1]
         if self.wake_nodes is None:
             nodes, gamma = trailing[None].copy(), self.wake_gamma
@@ -239,14 +263,15 @@ class FreeWakeUVLM:
                 gamma[: self.wake.max_rows],
                 True,
             )
-        return _Stage(self, system, nodes, gamma, truncated)
+        return _Stage(self, system, nodes, gamma, truncated, gust)
 
     def _finish(self, stage: _Stage, dt: float, V: float, alpha: float, gamma: np.ndarray) -> None:
         freestream = V * np.array([np.cos(alpha), 0.0, np.sin(alpha)])
         if self.wake.free:
-            velocity = freestream + stage.velocity_at(
-                stage.nodes.reshape(-1, 3), gamma, self.wake.core_radius
-            )
+            points = stage.nodes.reshape(-1, 3)
+            velocity = freestream + stage.velocity_at(points, gamma, self.wake.core_radius)
+            if stage.gust is not None:
+                velocity += stage.gust.velocity(points, alpha)
             nodes = stage.nodes + dt * velocity.reshape(stage.nodes.shape)
         else:
             nodes = stage.nodes + dt * freestream
@@ -279,6 +304,7 @@ class _Stage:
         nodes: np.ndarray,
         gamma: np.ndarray,
         truncated: bool,
+        gust: GustSample | None = None,
     ):
         self.model, self.system, self.nodes, self.gamma, self.truncated = (
             model,
@@ -287,6 +313,7 @@ class _Stage:
             gamma,
             truncated,
         )
+        self.gust = gust
         lattice = system.lattice
         n_p = system.normals.shape[0]
         points = np.concatenate([lattice.collocation.reshape(-1, 3), system.bound_points])
@@ -332,6 +359,9 @@ class _Stage:
         ca, sa = np.cos(alpha), np.sin(alpha)
         freestream = V * np.array([ca, 0.0, sa])
         rhs = -(system.normals @ freestream) - self.wake_wash
+        if self.gust is not None:
+            collocation = system.lattice.collocation.reshape(-1, 3)
+            rhs -= np.einsum("pk,pk->p", self.gust.velocity(collocation, alpha), system.normals)
         gamma = lu_solve(system.factors, rhs).reshape(n_c, n_s)
         bound = np.diff(gamma, axis=0, prepend=0.0).ravel()
         local = (
@@ -339,6 +369,8 @@ class _Stage:
             + np.einsum("pqk,q->pk", system.bound_from_wing, gamma.ravel())
             + self.wake_at_bound
         )
+        if self.gust is not None:
+            local = local + self.gust.velocity(system.bound_points, alpha)
         force = rho * bound[:, None] * cross(local, system.bound_edges)
         rate = (gamma - (0.0 if self.previous is None else self.previous)) / dt
         unsteady = rho * rate.ravel()[:, None] * system.panel_area_normal

@@ -11,7 +11,7 @@ REFINED_MESHES = ((20, 16), (40, 8), (80, 16))  # to show where each code conver
 AEROELASTIC_REFINED_SPANS = (40, 80)  # spanwise panels (full wing): the load transfer converging
 # Issue 18's OpenAeroStruct case: 20 x 4, unswept leading edge, spar at 35 % chord, EI 5 N m^2,
 # GJ 3 N m^2, alpha 4 deg, 12 m/s (the spar line is swept forward on the tapered wing).
-SWEPT_SPAR_CASE = {"eta": ETA, "n_span": 20, "spar": 0.35, "alpha_deg": 4.0, "EI": 5.0, "GJ": 3.0}
+SWEPT_SPAR_CASE = {"n_span": 20, "spar": 0.35, "alpha_deg": 4.0, "EI": 5.0, "GJ": 3.0}
 
 
 def tip_leading_edge_x() -> float:

@@ -152,8 +152,8 @@ def main() -> None:
     # issue 18's case: unswept leading edge, spar on the (forward-swept) 35 % chord line
     case = g.SWEPT_SPAR_CASE
     result["swept_spar"] = {
-        state: analyse(
-            case["eta"],
+        f"{key}_{state}": analyse(
+            eta,
             state == "rigid",
             case["n_span"],
             case["spar"],
@@ -161,6 +161,7 @@ def main() -> None:
             case["alpha_deg"],
             (case["EI"], case["GJ"]),
         )
+        for key, eta in (("flat", 0.0), ("cambered", g.ETA))
         for state in ("rigid", "elastic")
     }
     print(json.dumps(result))

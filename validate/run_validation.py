@@ -182,7 +182,7 @@ def aeroelastic_lines(oas: dict) -> list[str]:
         f"coupled by its Gauss-Seidel solver) at the fixed alpha = {g.ALPHA_DEG} deg: the simulator's spar, "
         f"EI {oas['flat']['elastic']['EI']:.2f} N m^2, GJ {oas['flat']['elastic']['GJ']:.3f} N m^2 (OpenAeroStruct: "
         "the 8/6 mm tube, E 125 GPa, G 5 GPa), on the elastic axis at 30 % chord; uniform spanwise, "
-        f"{g.N_CHORD} chordwise panels; ours with the peer's lattice conventions. The last two rows "
+        f"{g.N_CHORD} chordwise panels; ours with the peer's lattice conventions. The last four rows "
         "are issue 18's case: unswept leading edge, spar on the 35 % chord line (swept forward by "
         f"5.0 deg), EI {g.SWEPT_SPAR_CASE['EI']:g} N m^2, GJ {g.SWEPT_SPAR_CASE['GJ']:g} N m^2, "
         f"alpha {g.SWEPT_SPAR_CASE['alpha_deg']:g} deg:",
@@ -208,13 +208,14 @@ def aeroelastic_lines(oas: dict) -> list[str]:
     cases = [(label, eta, rigid, n_span, theirs, {}) for label, eta, rigid, n_span, theirs in cases]
     cases += [
         (
-            f"unswept LE, spar at 35 %, cambered, {state}",
-            case["eta"],
+            f"unswept LE, spar at 35 %, {key}, {state}",
+            eta,
             state == "rigid",
             case["n_span"],
-            oas["swept_spar"][state],
+            oas["swept_spar"][f"{key}_{state}"],
             swept,
         )
+        for key, eta in (("flat", 0.0), ("cambered", g.ETA))
         for state in ("rigid", "elastic")
     ]
     for label, eta, rigid, n_span, theirs, geometry in cases:
