@@ -35,11 +35,12 @@ from dataclasses import dataclass
 import numpy as np
 from aerolang.sim.beam import BeamResponse, CantileverBeam, hat_integrals, hat_values, nodal_slope
 from aerolang.sim.flight import planform
+from aerolang.sim.gust import GustSample
 from aerolang.sim.loads import AeroLoads, ElasticShape
 from aerolang.sim.mesh import LatticeSettings
 from aerolang.sim.planform import Planform
 from aerolang.sim.scenario import AeroelasticConfig, Scenario, StructureConfig
-from aerolang.sim.uvlm import FreeWakeUVLM, WakeSettings
+from aerolang.sim.uvlm import FreeWakeUVLM, Trial, WakeSettings
 from aerolang.sim.vlm import SteadyVLM
 
 
@@ -68,15 +69,33 @@ def nodal_forces(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Work-equivalent nodal forces (N) and torques about the spar (N m) at the beam nodes, whose
     spanwise stations are `y_nodes` (root to tip), from the strip loads of `loads`."""
-    edges = np.concatenate([[0.0], np.cumsum(loads.strip_width)])
-    weights = hat_integrals(y_nodes, edges)  # (nodes, strips)
-    hats = hat_values(y_nodes, np.clip(edges, y_nodes[0], y_nodes[-1]))
-    jumps = (hats[1:] - hats[:-1]).T  # (nodes, strips): integral of dN_i/dy over each strip
+    weights, jumps = _transfer(loads.strip_width, y_nodes)
     cos, sin = math.cos(spar_sweep), math.sin(spar_sweep)
     couple = -loads.moment_per_span * sin * cos  # bending couple per unit spar length
     forces = weights @ loads.lift_per_span + jumps @ couple
     torques = cos * (weights @ loads.moment_per_span)
     return forces, torques
+
+
+_TRANSFERS: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+
+
+def _transfer(strip_width: np.ndarray, y_nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(W, J): W[i, j] the integral of N_i over strip j, J[i, j] that of dN_i / dy. Both depend
+    only on the span fractions (W scales with the semi-span), so they are cached by those."""
+    edges = np.concatenate([[0.0], np.cumsum(strip_width)])
+    scale = y_nodes[-1]
+    key = np.round(edges / scale, 12).tobytes() + np.round(y_nodes / scale, 12).tobytes()
+    unit = _TRANSFERS.get(key)
+    if unit is None:
+        nodes = y_nodes / scale
+        points = edges / scale
+        hats = hat_values(nodes, points)
+        unit = (hat_integrals(nodes, points), (hats[1:] - hats[:-1]).T)
+        if len(_TRANSFERS) > 64:
+            _TRANSFERS.clear()
+        _TRANSFERS[key] = unit
+    return scale * unit[0], unit[1]
 
 
 class AeroelasticWing:
@@ -209,40 +228,78 @@ class CoupledAero:
             self._solver.set_shape(shape, eta)
         self._shape = (span, eta)
 
-    def solve(self, span: float, eta: float, airspeed: float) -> CoupledSolution:
-        """Lift = weight at this span, camber and airspeed (free wake: and advance the wake by dt)."""
+    def solve(
+        self,
+        span: float,
+        eta: float,
+        airspeed: float,
+        gust: GustSample | None = None,
+        lift: float | None = None,
+    ) -> CoupledSolution:
+        """The angle of attack trimmed for `lift` (default the weight) at this span, camber and
+        airspeed (free wake: and advance the wake by dt). A quasi-steady gust is trimmed out at
+        once: the loads' alpha is then the wing's effective angle, body alpha + w_g / V."""
         self._morph(span, eta)
         flight = self.scenario.flight
+        required = flight.weight if lift is None else lift
         if not self.free_wake:
             solution = self.wing.iterate(
-                lambda shape: self._solver.trim(airspeed, flight.air_density, flight.weight, shape),
+                lambda shape: self._solver.trim(airspeed, flight.air_density, required, shape),
                 self._solver.planform,
             )
         else:
-            solution = self._free_wake_step(airspeed)
+            solution = self._free_wake_step(
+                lambda shape: self._solver.trim_trial(
+                    self.dt, airspeed, flight.air_density, required, shape, gust=gust
+                )
+            )
         self.unconverged_steps += not solution.converged
         return solution
 
-    def _free_wake_step(self, airspeed: float) -> CoupledSolution:
+    def solve_at(
+        self, span: float, eta: float, airspeed: float, alpha: float, gust: GustSample | None = None
+    ) -> CoupledSolution:
+        """The elastic wing at the body angle of attack `alpha` (flown by the pitch dynamics);
+        free wake: advance the wake by dt with the gust at every panel; quasi-steady: the gust as
+        the angle w_g / V at the root quarter chord (the loads' alpha is then that sum)."""
+        self._morph(span, eta)
+        rho = self.scenario.flight.air_density
+        solver = self._solver
+        if not self.free_wake:
+            if gust is not None:
+                alpha += math.atan(gust.at(self.gust_reference_x) / airspeed)
+            solution = self.wing.iterate(
+                lambda shape: solver.solve(airspeed, alpha, rho, shape), solver.planform
+            )
+        else:
+            solution = self._free_wake_step(
+                lambda shape: solver.trial(self.dt, airspeed, alpha, rho, shape, gust)
+            )
+        self.unconverged_steps += not solution.converged
+        return solution
+
+    @property
+    def gust_reference_x(self) -> float:
+        """Where the quasi-steady wing samples a gust: the root quarter chord [m]."""
+        return 0.25 * self.scenario.wing.root_chord
+
+    def _free_wake_step(self, trial_on: Callable[[ElasticShape | None], Trial]) -> CoupledSolution:
         """Trials of the step on successive shapes, the wake held, until the beam's response to a
         trial's loads is within tolerance of the shape tried; that trial is flown."""
-        flight, solver = self.scenario.flight, self._solver
         trials = []
 
         def fly(shape: ElasticShape | None) -> AeroLoads:
-            trials.append(
-                solver.trim_trial(self.dt, airspeed, flight.air_density, flight.weight, shape)
-            )
+            trials.append(trial_on(shape))
             return trials[-1].loads
 
         self.wing.extrapolate()
-        solution = self.wing.iterate(fly, solver.planform)
-        solver.commit(trials[-1])
+        solution = self.wing.iterate(fly, self._solver.planform)
+        self._solver.commit(trials[-1])
         return solution
 
-    def warm_up(self, span: float, eta: float, airspeed: float) -> None:
+    def warm_up(self, span: float, eta: float, airspeed: float, lift: float | None = None) -> None:
         """Free wake: fly `wake.warmup` s at the initial state so t = 0 starts on a developed wake."""
         if self.free_wake:
             for _ in range(round(self.scenario.wake.warmup / self.dt)):
-                self.solve(span, eta, airspeed)
+                self.solve(span, eta, airspeed, lift=lift)
             self.unconverged_steps = 0

@@ -229,8 +229,17 @@ def tributary_lengths(y: np.ndarray) -> np.ndarray:
 
 
 def hat_values(nodes: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """N_i(points) of the piecewise-linear hat functions on `nodes`, shape (points, nodes)."""
-    return np.stack([np.interp(points, nodes, np.eye(nodes.size)[i]) for i in range(nodes.size)], 1)
+    """N_i(points) of the piecewise-linear hat functions on `nodes`, shape (points, nodes); points
+    outside the nodes take the end values."""
+    points = np.clip(np.asarray(points, dtype=float), nodes[0], nodes[-1])
+    h = np.diff(nodes)
+    element = np.clip(np.searchsorted(nodes, points, side="right") - 1, 0, h.size - 1)
+    t = (points - nodes[element]) / h[element]
+    values = np.zeros((points.size, nodes.size))
+    rows = np.arange(points.size)
+    values[rows, element] = 1.0 - t
+    values[rows, element + 1] += t
+    return values
 
 
 def hat_integrals(nodes: np.ndarray, edges: np.ndarray) -> np.ndarray:

@@ -17,6 +17,7 @@ until the next step (or the end), the band `metrics.settling_band` x CL*; None i
 """
 
 import itertools
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -28,6 +29,7 @@ from aerolang.sim.blas_threads import single_threaded_blas
 from aerolang.sim.controller_io import ControllerPort, Sensors, finite_commands
 from aerolang.sim.flight import AirspeedSchedule, trim_span
 from aerolang.sim.integrator import rk4_step
+from aerolang.sim.motion import Motion
 from aerolang.sim.polar import naca2412_polar, wing_profile_drag
 from aerolang.sim.reference_controller import ReferenceController
 from aerolang.sim.scenario import Scenario, ScenarioError
@@ -38,7 +40,7 @@ COLUMNS = {
     "airspeed": ("m/s", "airspeed V"),
     "cl": ("1", "wing lift coefficient"),
     "cl_meas": ("1", "CL as the sensor reads it (with sensors.cl_noise)"),
-    "alpha": ("rad", "trimmed angle of attack of the root chord"),
+    "alpha": ("rad", "angle of attack of the root chord (body; trimmed, or flown with dynamics)"),
     "lift": ("N", "wing lift"),
     "induced_drag": ("N", "induced drag (Trefftz plane)"),
     "profile_drag": ("N", "profile drag (strip theory on the section polar)"),
@@ -56,6 +58,10 @@ COLUMNS = {
     "iterations": ("1", "lattice solves in the aeroelastic iteration of this step"),
     "fault": ("1", "controller fault flag (-1: the controller has none)"),
     "mode": ("1", "controller mode (-1: the controller has none)"),
+    "altitude": ("m", "altitude above the initial one (0 unless dynamics.enabled)"),
+    "pitch": ("rad", "pitch attitude (the angle of attack in trimmed flight)"),
+    "elevator": ("rad", "elevator angle, trailing edge down positive (0 unless dynamics.enabled)"),
+    "gust": ("m/s", "vertical gust velocity at the wing's root quarter chord"),
 }
 
 
@@ -174,10 +180,11 @@ def _fly(
     polar = naca2412_polar()
     aero = CoupledAero(scenario)
     state = np.array([initial_span(scenario), wing.initial_camber])
+    motion = Motion(scenario, aero, schedule)
     try:
-        aero.warm_up(float(state[0]), float(state[1]), schedule(0.0))
-    except ValueError as error:
-        raise SimulationError(f"in the wake warm-up: {error}") from None
+        motion.start(float(state[0]), float(state[1]))
+    except (ValueError, ArithmeticError) as error:
+        raise SimulationError(f"in the initial trim and wake warm-up: {error}") from None
     commands = state.copy()
     record = {name: np.empty(n_steps) for name in COLUMNS}
     fault, mode = -1, -1
@@ -191,7 +198,7 @@ def _fly(
         airspeed = schedule(t)
         span, camber = float(state[0]), float(state[1])
         try:
-            solution = aero.solve(span, camber, airspeed)
+            solution, moved = motion.solve(span, camber, airspeed)
         except ValueError as error:
             raise SimulationError(
                 f"at t = {t:.2f} s (V = {airspeed:g} m/s, b = {span:.3f} m, "
@@ -217,12 +224,15 @@ def _fly(
                 invalid_commands += 1
             fault = -1 if out.fault is None else int(out.fault)
             mode = -1 if out.mode is None else out.mode
+            pitch_cmd = getattr(port.controller, "pitch_cmd", None)  # the optional pitch channel
+            finite = isinstance(pitch_cmd, (int, float)) and math.isfinite(pitch_cmd)
+            motion.pitch_override = float(pitch_cmd) if finite else None
         row = (
             t,
             airspeed,
             loads.CL,
             cl_meas,
-            loads.alpha,
+            moved.alpha,
             loads.lift,
             loads.induced_drag,
             profile,
@@ -237,10 +247,15 @@ def _fly(
             solution.iterations,
             fault,
             mode,
+            moved.altitude,
+            moved.pitch,
+            moved.elevator,
+            moved.gust,
         )
         for name, value in zip(COLUMNS, row):
             record[name][n] = value
         state = rk4_step(actuators.derivative(commands), t, state, dt)
+        motion.advance(dt, airspeed)
         if progress is not None and (n % report_every == 0 or n == n_steps - 1):
             progress((n + 1) / n_steps)
 

@@ -509,6 +509,99 @@ class MetricsConfig(_Section):
     )
 
 
+# --- longitudinal dynamics and gusts (sim/dynamics.py, sim/gust.py) ----------------------------
+@dataclass(frozen=True, slots=True)
+class DynamicsConfig(_Section):
+    """Pitch and heave of the rigid airframe instead of the instantaneous trim (sim/dynamics.py).
+
+    The airspeed still follows flight.airspeed and flight.steps (a speed hold on the throttle);
+    the angle of attack is flown: a horizontal tail with an elevator, and an altitude-hold
+    autopilot commanding the pitch attitude (a controller exposing `pitch_cmd` overrides it).
+    """
+
+    SECTION = "dynamics"
+    enabled: bool = flag(
+        False, "fly pitch and heave (false: trim the angle of attack for L = W every step)"
+    )
+    pitch_inertia: float = quantity(
+        0.06, "kg*m^2", "pitch moment of inertia I_yy of the vehicle", low=0.0, low_open=True
+    )
+    static_margin: float = quantity(
+        0.10,
+        "1",
+        "neutral point minus centre of gravity, fraction of the mean aerodynamic chord",
+        low=0.0,
+        low_open=True,
+        high=0.5,
+    )
+    tail_area: float = quantity(
+        0.029, "m^2", "horizontal tail area (tail volume 0.5 at 0.6 m)", low=0.0, low_open=True
+    )
+    tail_arm: float = quantity(
+        0.6,
+        "m",
+        "distance from the wing's aerodynamic centre to the tail's",
+        low=0.0,
+        low_open=True,
+    )
+    tail_aspect_ratio: float = quantity(
+        4.0, "1", "tail aspect ratio (lift slope 2 pi AR / (AR + 2))", low=0.0, low_open=True
+    )
+    tail_efficiency: float = quantity(
+        0.9, "1", "dynamic-pressure ratio at the tail", low=0.0, low_open=True, high=1.0
+    )
+    elevator_effectiveness: float = quantity(
+        0.5, "1", "tail angle-of-attack change per elevator angle", low=0.0, low_open=True
+    )
+    elevator_limit: float = quantity(
+        0.35, "rad", "elevator deflection limit (+-)", low=0.0, low_open=True
+    )
+    pitch_gain: float = quantity(0.5, "1", "elevator per pitch-attitude error", low=0.0)
+    pitch_rate_gain: float = quantity(0.05, "s", "elevator per pitch rate", low=0.0)
+    altitude_gain: float = quantity(0.1, "rad/m", "pitch command per altitude error", low=0.0)
+    climb_rate_gain: float = quantity(
+        0.05, "rad*s/m", "pitch command per climb rate (damping)", low=0.0
+    )
+    altitude_integral_gain: float = quantity(
+        0.02, "rad/m/s", "pitch command per integrated altitude error", low=0.0
+    )
+
+
+GUST_KINDS = ("none", "one_minus_cosine", "dryden")
+
+
+@dataclass(frozen=True, slots=True)
+class GustConfig(_Section):
+    """Vertical gusts: a frozen field the aircraft flies through (sim/gust.py)."""
+
+    SECTION = "gust"
+    kind: str = choice(
+        "none",
+        GUST_KINDS,
+        "none; one_minus_cosine (discrete, the certification shape); dryden (continuous, seeded)",
+    )
+    time: float = quantity(
+        5.0, "s", "one_minus_cosine: when the wing's root leading edge meets the gust", low=0.0
+    )
+    amplitude: float = quantity(
+        1.0, "m/s", "one_minus_cosine: peak vertical gust velocity U (up positive)"
+    )
+    gradient_distance: float = quantity(
+        2.5,
+        "m",
+        "one_minus_cosine: gradient distance H, edge to peak (12.5 mean chords, FAR 23's gust)",
+        low=0.0,
+        low_open=True,
+    )
+    intensity: float = quantity(
+        0.5, "m/s", "dryden: root-mean-square vertical gust velocity sigma_w", low=0.0
+    )
+    scale_length: float = quantity(
+        50.0, "m", "dryden: turbulence scale length L_w", low=0.0, low_open=True
+    )
+    seed: int = integer(0, "dryden: seed of the random phases (runs are reproducible)", low=0)
+
+
 _SECTIONS = {
     "simulation": SimulationConfig,
     "flight": FlightConfig,
@@ -521,6 +614,8 @@ _SECTIONS = {
     "control": ControlConfig,
     "sensors": SensorConfig,
     "metrics": MetricsConfig,
+    "dynamics": DynamicsConfig,
+    "gust": GustConfig,
 }
 
 
@@ -539,6 +634,8 @@ class Scenario:
     control: ControlConfig = field(default_factory=ControlConfig)
     sensors: SensorConfig = field(default_factory=SensorConfig)
     metrics: MetricsConfig = field(default_factory=MetricsConfig)
+    dynamics: DynamicsConfig = field(default_factory=DynamicsConfig)
+    gust: GustConfig = field(default_factory=GustConfig)
 
     def __post_init__(self) -> None:
         for name, cls in _SECTIONS.items():
