@@ -37,7 +37,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--target", choices=("py", "c"), help="generate Python or C")
     p.add_argument("-o", "--output", metavar="DIR", help="directory for the generated files")
     p.add_argument(
-        "--emit", choices=("ir",), help="print an intermediate form instead of generating code"
+        "--emit",
+        choices=("ir", "smt2"),
+        help="print an intermediate form instead of generating code (smt2: the verification conditions)",
     )
     p.add_argument(
         "--exact",
@@ -58,6 +60,11 @@ def main(argv: list[str] | None = None) -> int:
         from aerolang.lsp.server import main as serve
 
         return serve()
+    if argv[:1] in (["verify"], ["replay"]):
+        from aerolang.verify import cli as verify_cli
+
+        main_of = verify_cli.verify_main if argv[0] == "verify" else verify_cli.replay_main
+        return _guarded(main_of, argv[1:])
     if argv[:1] == ["units"]:
         return _units(argv[1:])
     check_only = bool(argv) and argv[0] == "check"
@@ -93,6 +100,22 @@ def main(argv: list[str] | None = None) -> int:
         return 3
 
 
+def _guarded(fn, argv: list[str]) -> int:
+    """A subcommand with the same promise as the compiler: never a traceback."""
+    try:
+        return run_with_deep_stack(fn, argv)
+    except SystemExit as exit_:
+        return int(exit_.code or 0)
+    except Exception as err:
+        where = traceback.extract_tb(err.__traceback__)[-1]
+        print(
+            f"aerolangc: internal error: {type(err).__name__} in "
+            f"{where.filename.rsplit('/', 1)[-1]}:{where.lineno}; please report it with this file",
+            file=sys.stderr,
+        )
+        return 3
+
+
 def _run(args, data: bytes, check_only: bool) -> int:
     target = None if check_only else args.target
     result = compile_source(data, args.file, target)
@@ -102,6 +125,11 @@ def _run(args, data: bytes, check_only: bool) -> int:
     if check_only:
         if args.verbose:
             print(_checked_summary(result), file=sys.stderr)
+        return 0
+    if args.emit == "smt2":
+        from aerolang.verify.cli import emit_smt2
+
+        emit_smt2(result.module, sys.stdout)
         return 0
     if args.emit == "ir":
         from aerolang.ir.printer import print_module
