@@ -279,7 +279,7 @@ class ClauseRange:
 
 @dataclass(frozen=True, slots=True)
 class Clause:
-    """A contract clause (LANGUAGE.md section 11): a component member, or a statement."""
+    """A contract clause (docs/language.md, "Contracts"): a component member, or a statement."""
 
     kind: str  # REQUIRE ENSURE INVARIANT ASSERT
     range: ClauseRange | None

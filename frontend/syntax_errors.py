@@ -51,7 +51,7 @@ KEYWORDS = frozenset(
         "RESULT",
     ]
 )
-# Identifiers in v1, reserved since v2 (docs/language.md section 13): a v1 program that used one as
+# Identifiers in v1, reserved since v2 (docs/language.md, "Language v2"): a v1 program that used one as
 # a name is told why it no longer compiles.
 V2_KEYWORDS = frozenset(["OLD", "RESULT", "IMPORT", "ENUM", "TABLE", "BREAK", "FRAME", "V3", "ROT"])
 KEYWORDS = KEYWORDS | V2_KEYWORDS

@@ -1,4 +1,4 @@
-"""Typing rules of the built-in functions (LANGUAGE.md section 6)."""
+"""Typing rules of the built-in functions (docs/language.md, "Built-in functions")."""
 
 from collections.abc import Callable
 from dataclasses import dataclass

@@ -81,7 +81,7 @@ class ModuleContext:
     operand_types: dict[int, tuple[Type, Type]] = field(default_factory=dict)
     position: Span | None = None  # the statement being lowered, for an internal error report
     record: "LoweringRecord | None" = None  # for tools: what each expression and name was
-    clause_count: int = 0  # contract clauses numbered so far (their ids, section 11)
+    clause_count: int = 0  # contract clauses numbered so far (ids; docs/language.md, Contracts)
 
     def snippet(self, span: Span) -> str:
         lines = self.source.lines

@@ -1,5 +1,5 @@
-"""The reference interpreter: executes the typed IR with the exact semantics of LANGUAGE.md
-section 8, one instruction at a time, so the generated Python and C can be checked against it.
+"""The reference interpreter: executes the typed IR with the exact semantics of docs/language.md
+("Execution model"), one instruction at a time, so the generated Python and C can be checked against it.
 
 It is deliberately plain. Values are Python objects: an F32 is a Python float that always holds
 a binary32 value (every F32 operation is done in binary64 and rounded once, which is correctly

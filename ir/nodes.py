@@ -236,7 +236,7 @@ class ClauseRange:
 
 @dataclass(frozen=True, slots=True)
 class Clause:
-    """A contract clause (section 11). `block` computes `condition` (no writes, no PROC calls);
+    """A contract clause (docs/language.md, "Contracts"). `block` computes `condition` (no writes, no PROC calls);
     `id` numbers the clauses of a module from 1 in the order they are lowered (the C id)."""
 
     id: int

@@ -1,4 +1,4 @@
-"""AeroLang's portable elementary functions: the reference semantics of section 8 (the IR owns
+"""AeroLang's portable elementary functions: the reference semantics of docs/language.md, "Execution model" (the IR owns
 them; constant evaluation, the interpreter and the Python backend's --exact mode call them) and the
 bit-identical mirror of runtime_c/aero_math.c.
 

@@ -1,4 +1,4 @@
-"""The run-time semantics of section 8 that are not plain IEEE arithmetic, in one place: the
+"""The run-time semantics (docs/language.md, "Execution model") that are not plain IEEE arithmetic, in one place: the
 constant evaluator uses them, and the Python backend's runtime and the C runtime mirror them."""
 
 import math
@@ -62,5 +62,5 @@ def float_div(a: float, b: float) -> float:
 
 
 def portable_function(name: str):
-    """AeroLang's own implementation of a function (section 8): never the platform's libm."""
+    """AeroLang's own implementation of a function (docs/language.md, "Execution model"): never the platform's libm."""
     return getattr(portable_math, name)

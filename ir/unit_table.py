@@ -1,4 +1,4 @@
-"""The built-in unit atoms and SI prefixes of LANGUAGE.md section 3, and name lookup."""
+"""The built-in unit atoms and SI prefixes of docs/language.md, "Units", and name lookup."""
 
 from dataclasses import dataclass
 from fractions import Fraction

@@ -1,5 +1,5 @@
 /*
- * aero_math.h - AeroLang's portable elementary functions (LANGUAGE.md section 8).
+ * aero_math.h - AeroLang's portable elementary functions (docs/language.md, "Execution model").
  *
  * Built from IEEE-754 + - * / and sqrt plus exact bit manipulations only, so the result
  * bits are the same on every IEEE platform compiled with -std=c99 -ffp-contract=off

@@ -1,5 +1,5 @@
 /*
- * aero_rt.h - the non-IEEE semantics of AeroLang (LANGUAGE.md section 8) for generated C.
+ * aero_rt.h - the non-IEEE semantics of AeroLang (docs/language.md, "Execution model") for generated C.
  *
  * Everything here is defined behaviour in ISO C99 on any platform with a 32-bit int or
  * narrower: I32 arithmetic wraps modulo 2^32 (computed in uint32_t, converted back without

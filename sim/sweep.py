@@ -279,7 +279,7 @@ def make_controller(build: ControllerBuild, overrides: dict[str, Any]) -> object
     own = {by_name[n][0]: v for n, v in overrides.items() if len(by_name[n]) == 1}
     controller = cls(**own)
     # A sub-instance's PARAM is written after construction, before the first step, as an
-    # integrator writes a C struct's PARAM fields after init (docs/language.md, section 9).
+    # integrator writes a C struct's PARAM fields after init (docs/language.md, "Generated code").
     for name, value in overrides.items():
         *path, last = by_name[name]
         if path:

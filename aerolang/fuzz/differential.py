@@ -101,7 +101,7 @@ def random_value(rng: random.Random, t):
 
 
 def same_value(t, a, b) -> bool:
-    """Bit-identical, except that any two NaNs are equal (section 8: NaNs compare by class)."""
+    """Bit-identical, except that any two NaNs are equal (docs/language.md, "Execution model": NaNs compare by class)."""
     if isinstance(t, Float):
         if not isinstance(a, float) or not isinstance(b, float):
             return False

@@ -1,6 +1,6 @@
 """Fuzzing the front end: random and mutated bytes through `aerolangc check`.
 
-The property (LANGUAGE.md section 9): whatever the bytes, `aerolangc check` ends with exit 0 or 1,
+The property (docs/language.md, "Generated code"): whatever the bytes, `aerolangc check` ends with exit 0 or 1,
 exit 1 comes with at least one coded diagnostic (`error[E....]`), there is never a traceback or an
 internal error (exit 3), and every input finishes in bounded time and memory. Inputs run in a
 worker process with a memory limit, so a hang or a runaway allocation is measured and reported

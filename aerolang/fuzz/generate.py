@@ -3,7 +3,7 @@
 Every expression is generated top-down for a wanted type (precision and unit), so the program is
 well typed by construction under the generator's own unit model (unitmodel.py): components with
 PARAM/INPUT/OUTPUT/STATE, several loops with commensurate periods, PROCs (unit-generic ones too),
-sub-instances, POOLs indexed in ways section 7 accepts, IF/FOR (and WHILE outside @EMBEDDED) with BREAK,
+sub-instances, POOLs indexed in ways `@EMBEDDED` accepts (docs/language.md), IF/FOR (and WHILE outside @EMBEDDED) with BREAK,
 TO between scaled units, rational powers, every built-in function, F32, F64 and I32 arithmetic.
 """
 

@@ -67,7 +67,7 @@ def _norm(exps: dict) -> tuple:
 
 
 F = Fraction
-# name: (dimension, exact factor to SI, power of pi); only built-in atoms of LANGUAGE.md section 3.
+# name: (dimension, exact factor to SI, power of pi); only built-in atoms of docs/language.md, "Units".
 BUILTIN_ATOMS: dict[str, Meaning] = {
     "m": Meaning.of({"L": 1}),
     "s": Meaning.of({"T": 1}),

@@ -7,7 +7,7 @@ input data to transfer) see identical values. Values are built from bit patterns
 of the steps use moderate magnitudes (a controller doing its job), the rest also draws huge and
 tiny exponents, zeros, infinities and NaNs. A trace line holds one token per value: 8 or 16 hex
 digits of a float's bits, 8 of an I32, 0/1 of a BOOL; every NaN is the token `nan`, since
-NaN payloads differ between x86 and ARM (LANGUAGE.md section 8: NaNs compare by class).
+NaN payloads differ between x86 and ARM (docs/language.md, "Execution model": NaNs compare by class).
 """
 
 import struct

@@ -1,4 +1,4 @@
-"""The C backend (LANGUAGE.md section 9): `<module>.h`, `<module>.c` and the runtime headers.
+"""The C backend (docs/language.md, "Generated code"): `<module>.h`, `<module>.c` and the runtime headers.
 
 Every decision is made here and in body.py/symbols.py; the templates only lay the pieces out.
 """

@@ -50,7 +50,7 @@ def check(module: nodes.Module, diags: Diagnostics) -> None:
             "E0400",
             f"--target c: {err}",
             err.span or module.span,
-            help_("rename it (section 9 fixes the C names of the public interface)"),
+            help_("rename it (docs/language.md, Generated code: the C interface keeps the names)"),
         )
 
 

@@ -1,4 +1,4 @@
-"""`aerolangc --target py`: the typed IR of a module -> DIR/<module>.py (LANGUAGE.md section 9).
+"""`aerolangc --target py`: the typed IR of a module -> DIR/<module>.py (docs/language.md, "Generated code").
 
 Every decision is made here and in body.py/operators.py; templates/module.j2 only lays the
 pieces out. The output depends on the IR and the mode alone (no clock, no hash order), so it is

@@ -1,7 +1,7 @@
 """Python names for AeroLang identifiers: source names wherever Python allows them.
 
 A name that is a Python keyword or built-in gets a trailing underscore (`class` -> `class_`,
-`print` -> `print_`), as LANGUAGE.md section 9 says; so does a name the generator itself uses in
+`print` -> `print_`), as docs/language.md, "Generated code", says; so does a name the generator itself uses in
 the same scope (`self`, `step`, `step_<loop>`, the tick counter, runtime imports, temporaries)
 and `l`/`O`/`I` (ruff E741). A name starting with `__` would be mangled by Python inside a class,
 so it gets the prefix `u`. Underscores are added until the name is free, so both still work.

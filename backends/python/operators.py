@@ -1,6 +1,6 @@
 """Python expressions for single IR instructions: precedence, literals, and the semantics of
-section 8 spelled with plain operators wherever they are exact and with a runtime helper only where
-they are not (I32 wrap-around, floor division, a float divisor that may be zero, math functions,
+docs/language.md ("Execution model") spelled with plain operators wherever they are exact and
+with a runtime helper only where they are not (I32 wrap-around, floor division, a float divisor that may be zero, math functions,
 I32() conversion and, under --exact, rounding to binary32)."""
 
 import math

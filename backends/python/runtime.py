@@ -1,6 +1,6 @@
 """Run-time support imported by the Python that `aerolangc --target py` generates.
 
-Only what plain Python operators get wrong lives here (LANGUAGE.md section 8): I32 wrap-around,
+Only what plain Python operators get wrong lives here (docs/language.md, "Execution model"): I32 wrap-around,
 floor division and modulo with x/0 = x%0 = 0, IEEE division by zero, I32() conversion, binary32
 rounding for `--exact`, math functions that return inf/nan where the math module raises, and the
 bounds-checked POOL/LIST containers. The non-IEEE rules come from aerolang.ir.semantics, so the

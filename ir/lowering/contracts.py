@@ -154,7 +154,7 @@ class ContractLowering:
     def _check_reads(
         self, s: ast.Clause, owner: str, block: nodes.Block, condition: nodes.Operand
     ) -> None:
-        """What the clause reads and calls, against section 11's rules for its kind."""
+        """What the clause reads and calls, against the rules for its kind (docs/language.md, "Contracts")."""
         reported: set[str] = set()
         for instr in instructions(block):
             if isinstance(instr, nodes.ProcCall):

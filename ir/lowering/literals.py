@@ -1,5 +1,5 @@
 """Literal typing: which expressions take their precision (and, for zero, their unit) from the
-context, and the hint a context gives (LANGUAGE.md section 6)."""
+context, and the hint a context gives (docs/language.md, "Types and literals")."""
 
 from aerolang.frontend import ast
 from aerolang.ir import builtins

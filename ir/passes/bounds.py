@@ -1,7 +1,7 @@
 """POOL index checks (E0304): a constant index out of range is an error everywhere; in @EMBEDDED
 code every index must be provably in range by interval reasoning over constants, FOR ranges,
 `e % N`, `clamp(e, lo, hi)`, min/max, + - * with constants, and I32 STATEs whose initial value and
-every assigned value are provably in range (section 7). Elsewhere a non-constant index is checked
+every assigned value are provably in range (docs/language.md, "@EMBEDDED"). Elsewhere a non-constant index is checked
 at run time by the backends."""
 
 from dataclasses import dataclass

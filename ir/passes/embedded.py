@@ -1,4 +1,4 @@
-"""The @EMBEDDED discipline of section 7, apart from recursion (recursion.py) and POOL bounds
+"""The @EMBEDDED discipline (docs/language.md, "@EMBEDDED"), apart from recursion (recursion.py) and POOL bounds
 (bounds.py): no dynamic memory (E0300), no unbounded loops (E0303)."""
 
 from aerolang.ir import nodes

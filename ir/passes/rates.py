@@ -1,4 +1,4 @@
-"""Rate groups (section 8): each LOOP's period in exact seconds, the base tick (their greatest
+"""Rate groups (docs/language.md, "Rate groups"): each LOOP's period in exact seconds, the base tick (their greatest
 common divisor) and the schedule order (increasing period, ties in source order)."""
 
 from fractions import Fraction

@@ -1,4 +1,4 @@
-"""A sub-instance's LOOPs are not scheduled by its parent (section 5): say so, as a warning."""
+"""A sub-instance's LOOPs are not scheduled by its parent (docs/language.md, "Components, PROCs and LOOPs"): say so, as a warning."""
 
 from aerolang.ir import nodes
 

@@ -1,4 +1,4 @@
-"""The @EMBEDDED POOL index proof (section 7): what it accepts, and that it is sound."""
+"""The @EMBEDDED POOL index proof (docs/language.md, "@EMBEDDED"): what it accepts, and that it is sound."""
 
 import pytest
 

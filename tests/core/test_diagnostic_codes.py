@@ -1,4 +1,4 @@
-"""One program per diagnostic code of LANGUAGE.md section 10, each asserting code, line and column."""
+"""One program per diagnostic code of docs/language.md, "Diagnostics", each asserting code, line and column."""
 
 import re
 from pathlib import Path

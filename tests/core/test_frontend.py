@@ -1,4 +1,4 @@
-"""Front end: lexing rules of section 2, syntax errors in words, E0002 for bytes and nesting."""
+"""Front end: lexing rules of docs/language.md ("Programs"), syntax errors in words, E0002 for bytes and nesting."""
 
 import time
 

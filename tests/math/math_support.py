@@ -392,7 +392,7 @@ def binary_args_f32(name: str, n: int, seed: int) -> tuple[np.ndarray, np.ndarra
 
 
 def mismatches(expected: np.ndarray, got: np.ndarray) -> np.ndarray:
-    """Indices where the bits differ; two NaNs count as equal (LANGUAGE.md section 8)."""
+    """Indices where the bits differ; two NaNs count as equal (docs/language.md, "Execution model")."""
     uint = np.uint64 if expected.dtype == np.float64 else np.uint32
     same = (expected.view(uint) == got.view(uint)) | (np.isnan(expected) & np.isnan(got))
     return np.flatnonzero(~same)

@@ -100,7 +100,7 @@ def runs(text: str, component: str, work: Path, **params) -> list[Run]:
 
 
 def bits(x) -> object:
-    """A value compared bit for bit (NaNs by class, as section 8 says)."""
+    """A value compared bit for bit (NaNs by class, as docs/language.md, "Execution model", says)."""
     if isinstance(x, float):
         return "nan" if math.isnan(x) else struct.pack("<d", x)
     return int(x) if not isinstance(x, bool) else x

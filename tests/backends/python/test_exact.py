@@ -25,7 +25,7 @@ def binary32(x: float) -> bool:
 
 
 def same_bits(a: float, b: float) -> bool:
-    """Equal values, equal signs of zero; NaNs compare by class (section 8)."""
+    """Equal values, equal signs of zero; NaNs compare by class (docs/language.md, "Execution model")."""
     if math.isnan(a) or math.isnan(b):
         return math.isnan(a) and math.isnan(b)
     return a == b and math.copysign(1.0, a) == math.copysign(1.0, b)

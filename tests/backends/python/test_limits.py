@@ -1,4 +1,4 @@
-"""Nesting the language allows (LANGUAGE.md section 2: at least 256 levels) against Python's
+"""Nesting the language allows (docs/language.md, "Programs": at least 256 levels) against Python's
 own limits: 200 nested brackets in an expression, 100 levels of indentation."""
 
 from aerolang.backends.python.emit import emit_module
