@@ -39,7 +39,8 @@ def parse(text: str, tables: Tables, builder, max_depth: int):
     ]
     lexer = Lexer(text, tables)
     next_token = lexer.next_token
-    states, values, spans, depths = [tables.start], [], [], []
+    states, values, depths = [tables.start], [], []
+    spans: list[Span | Token] = []  # a token has the four fields of a Span
     inlined: dict[tuple[int, int, str], int] = {}
     previous: Token | None = None
     try:

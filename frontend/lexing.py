@@ -89,6 +89,7 @@ class Lexer:
                 tok = self.last = self._end()
                 return tok
             kind = found.lastgroup
+            assert kind is not None  # every alternative of a scanner is a named group
             start, end = found.span(kind)
             line, col = self.line, start - self.line_start + 1
             if kind in tables.multiline and (newlines := text.count("\n", start, end)):

@@ -35,10 +35,8 @@ def type_text(t: ast.TypeExpr, pool_size: int | None = None) -> str:
     """`F32@deg`, `POOL<F32@m, 8>` (the size as evaluated: the source may spell it as a CONST
     or an expression), `LIST<I32>`."""
     match t:
-        case ast.ScalarType(kind=kind, unit=None):
-            return kind
         case ast.ScalarType(kind=kind, unit=unit):
-            return f"{kind}@{unit_text(unit)}"
+            return kind if unit is None else f"{kind}@{unit_text(unit)}"
         case ast.PoolType(element=element):
             return f"POOL<{type_text(element)}, {'?' if pool_size is None else pool_size}>"
         case ast.ListType(element=element):

@@ -99,7 +99,9 @@ class Tables:
             top = self.actions[below][rule.origin]
 
     def after_blanks(self, text: str, pos: int) -> int:
-        return self._blank_run(text, pos).end()
+        blanks = self._blank_run(text, pos)
+        assert blanks is not None  # the pattern also matches the empty string
+        return blanks.end()
 
     def expected(self, stack: list[int]) -> set[str]:
         """The terminals the parser could shift next from this stack of states, for an error
@@ -153,7 +155,7 @@ class Tables:
                 found = re.match(regex.pattern.to_regexp(), word.pattern.value)
                 if found and found.group(0) == word.pattern.value:
                     keywords.setdefault(regex.name, {})[word.pattern.value] = word.name
-                    if word.pattern.flags <= regex.pattern.flags:
+                    if set(word.pattern.flags) <= set(regex.pattern.flags):
                         embedded.add(word.name)
         alternation = "|".join(
             f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in terminals if t.name not in embedded
