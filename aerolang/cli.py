@@ -15,6 +15,7 @@ from aerolang.diagnostics import render_json, render_text
 EXAMPLES = """examples:
   aerolangc check examples/pitch.aero          type-check only
   aerolangc examples/pitch.aero --emit ir      print the typed IR
+  aerolangc examples/pitch.aero --emit interface   print the interface (JSON, docs/interface.md)
   aerolangc examples/pitch.aero --target py -o build/py
   aerolangc examples/pitch.aero --target c -o build/c
   aerolangc check prog.aero --diagnostics json
@@ -38,8 +39,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", metavar="DIR", help="directory for the generated files")
     p.add_argument(
         "--emit",
-        choices=("ir", "smt2"),
-        help="print an intermediate form instead of generating code (smt2: the verification conditions)",
+        choices=("ir", "smt2", "interface"),
+        help="print an intermediate form instead of generating code (smt2: the verification "
+        "conditions; interface: the interface as JSON, with --target spelled for that target)",
     )
     p.add_argument(
         "--exact",
@@ -75,7 +77,7 @@ def main(argv: list[str] | None = None) -> int:
         _parser().error(
             "give --target py|c (with -o DIR), --emit ir, or use `aerolangc check FILE`"
         )
-    if args.target is not None and args.output is None and not check_only:
+    if args.target is not None and args.output is None and not check_only and args.emit is None:
         _parser().error("--target needs -o DIR")
     path = Path(args.file)
     try:
@@ -136,6 +138,9 @@ def _run(args, data: bytes, check_only: bool) -> int:
 
         sys.stdout.write(print_module(result.module))
         return 0
+    if args.emit == "interface":
+        sys.stdout.write(_interface_json(result.module, args.target, args.exact))
+        return 0
     from aerolang.backends import generate
 
     try:
@@ -178,6 +183,21 @@ def _units(argv: list[str]) -> int:
         return 1
     print(render(rows))
     return 0
+
+
+def _interface_json(module, target: str | None, exact: bool) -> str:
+    """The interface document of LANGUAGE.md section 14: neutral, or as a target's build carries it."""
+    from aerolang.ir import interface
+
+    if target == "c":
+        from aerolang.backends.c.emit import interface_document
+
+        return interface.to_json(interface_document(module))
+    if target == "py":
+        from aerolang.backends.python.emit import ModuleEmitter
+
+        return interface.to_json(ModuleEmitter(module, exact).interface())
+    return interface.to_json(interface.document(module))
 
 
 # Beyond this many, the first mistakes (usually the cause of the rest) would scroll out of sight.

@@ -3,7 +3,12 @@
     aerolang-sim                                    # the default (morphing) scenario
     aerolang-sim scenarios/rigid.toml scenarios/morphing.toml -o out/sim
     aerolang-sim scenarios/morphing.toml --controller my_package.ctrl:Controller
+    aerolang-sim scenarios/morphing.toml --controller examples/morphing_wing.aero --backend c
     aerolang-sim sweep scenarios/morphing.toml --param flight.mass=1.2kg,1.3kg -o out/sweep
+
+A controller given as FILE.aero[:Component] is compiled and flown directly (--backend py, py-exact,
+or c: the C build loaded through cffi); every controller is bound by name and unit through its
+interface (docs/interface.md) before the first run starts.
 
 Each run writes OUT/NAME.csv (one column per recorded quantity, unit in the header) and
 OUT/NAME.scenario.toml (every field, as flown); OUT/*.png overlay all runs.
@@ -11,11 +16,14 @@ OUT/NAME.scenario.toml (every field, as flown); OUT/*.png overlay all runs.
 
 import argparse
 import importlib
+import os
 import sys
 import time
+import types
+from collections.abc import Callable
 from pathlib import Path
 
-from aerolang.sim.controller_io import ControllerInterfaceError
+from aerolang.sim.controller_io import ControllerInterfaceError, bind
 from aerolang.sim.run import SimulationError, SimulationResult, simulate
 from aerolang.sim.scenario import Scenario, ScenarioError
 
@@ -52,16 +60,96 @@ class ProgressBar:
         self.stream.flush()
 
 
+BACKENDS = ("py", "py-exact", "c")
+
+
+class ControllerSourceError(Exception):
+    """The controller's AeroLang source has errors (the diagnostics are the message)."""
+
+
 def load_controller(spec: str) -> object:
     """'package.module:Name' -> Name() (a class or a factory taking no arguments)."""
+    return controller_factory(spec)()
+
+
+def is_source(spec: str) -> bool:
+    return spec.partition(":")[0].endswith(".aero") or spec.endswith(".aero")
+
+
+def controller_factory(spec: str, backend: str | None = None) -> Callable[[], object]:
+    """A maker of fresh controllers: FILE.aero[:Component] compiled for `backend`, or
+    MODULE:NAME imported."""
+    if is_source(spec):
+        path, _, component = spec.partition(".aero")
+        return _compiled(Path(path + ".aero"), component.removeprefix(":") or None, backend or "py")
+    if backend is not None:
+        raise ControllerInterfaceError(
+            f"--backend applies to a controller given as FILE.aero[:Component], not to {spec!r}"
+        )
     module_name, _, attribute = spec.partition(":")
     if not module_name or not attribute:
-        raise ControllerInterfaceError(f"--controller expects MODULE:NAME, got {spec!r}")
+        raise ControllerInterfaceError(
+            f"--controller expects FILE.aero[:Component] or MODULE:NAME, got {spec!r}"
+        )
     try:
         factory = getattr(importlib.import_module(module_name), attribute)
     except (ImportError, AttributeError) as error:
         raise ControllerInterfaceError(f"cannot load controller {spec!r}: {error}") from None
-    return factory()
+    return factory
+
+
+def _compiled(path: Path, component: str | None, backend: str) -> Callable[[], object]:
+    from aerolang.backends.python.emit import ModuleEmitter, module_text
+
+    from aerolang.compiler import compile_source, run_with_deep_stack
+    from aerolang.diagnostics import render_text
+
+    try:
+        data = path.read_bytes()
+    except OSError as error:
+        raise ControllerInterfaceError(f"cannot read {path}: {error.strerror}") from None
+    target = "c" if backend == "c" else "py"
+    result = compile_source(data, str(path), target)
+    if not result.ok:
+        raise ControllerSourceError(
+            "\n".join(render_text(d, result.source) for d in result.diagnostics.sorted())
+        )
+    module = result.module
+    doc = run_with_deep_stack(ModuleEmitter(module, backend == "py-exact").interface)
+    names = [c["name"] for c in doc["components"]]
+    if component is None:
+        looped = [c["name"] for c in doc["components"] if c["loops"]]
+        if len(looped) != 1:
+            raise ControllerInterfaceError(
+                f"{path} has {len(looped)} components with a LOOP "
+                f"({', '.join(looped) or 'none'}): name one, {path}:Component"
+            )
+        component = looped[0]
+    elif component not in names:
+        raise ControllerInterfaceError(
+            f"{path} has no component {component!r} (it has {', '.join(names) or 'none'})"
+        )
+    class_name = next(c for c in doc["components"] if c["name"] == component)["access"]["class"]
+    if backend == "c":
+        from aerolang.toolchain.loader import CLoadError, load_module
+
+        try:
+            cls = getattr(load_module(module, "-O2"), class_name)
+        except CLoadError as error:
+            raise ControllerInterfaceError(str(error)) from None
+    else:
+        code = run_with_deep_stack(module_text, module, backend == "py-exact")
+        generated = types.ModuleType(f"{module.name}_{backend.replace('-', '_')}")
+        exec(compile(code, str(path), "exec"), generated.__dict__)
+        cls = getattr(generated, class_name)
+
+    def make() -> object:
+        try:
+            return cls()
+        except TypeError as error:  # a PARAM without default
+            raise ControllerInterfaceError(f"cannot make {component} of {path}: {error}") from None
+
+    return make
 
 
 def _format(value, digits: int = 3) -> str:
@@ -130,6 +218,13 @@ def table1(results: dict[str, SimulationResult]) -> str:
     return "\n".join(lines)
 
 
+def _write_atomically(path: Path, write: Callable[[Path], object]) -> None:
+    """Write through a temporary file: an interrupted write never leaves a partial result."""
+    partial = path.with_name(f".{path.name}.partial")
+    write(partial)
+    os.replace(partial, path)
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv[:1] == ["sweep"]:
@@ -144,7 +239,15 @@ def main(argv: list[str] | None = None) -> int:
         "-o", "--output", type=Path, default=Path("out/sim"), help="output directory"
     )
     parser.add_argument(
-        "--controller", help="MODULE:NAME of a controller to fly instead of the reference one"
+        "--controller",
+        help="the controller to fly instead of the reference one: FILE.aero[:Component] "
+        "(compiled) or MODULE:NAME (imported)",
+    )
+    parser.add_argument(
+        "--backend",
+        choices=BACKENDS,
+        help="how to build a FILE.aero controller: py (default), py-exact (bit-identical to C), "
+        "or c (the C build through cffi)",
     )
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -153,26 +256,35 @@ def main(argv: list[str] | None = None) -> int:
         scenarios = {path.stem: Scenario.from_toml(path) for path in args.scenarios} or {
             "default": Scenario()
         }
+        make = controller_factory(args.controller, args.backend) if args.controller else None
+        controllers = {}
+        for name, scenario in scenarios.items():  # every binding checked before any flight
+            if make is not None and scenario.control.enabled:
+                controllers[name] = make()
+                bind(controllers[name], scenario.simulation.controller_period)
         results = {}
         for name, scenario in scenarios.items():
-            controller = None
-            if args.controller and scenario.control.enabled:
-                controller = load_controller(args.controller)
             progress = None if args.quiet else ProgressBar(name)
-            results[name] = simulate(scenario, controller, progress)
+            results[name] = simulate(scenario, controllers.get(name), progress)
     except ScenarioError as error:
         print(f"aerolang-sim: error: {error}", file=sys.stderr)
         return 2
     except ControllerInterfaceError as error:
         print(f"aerolang-sim: error: {error}", file=sys.stderr)
         return 2
+    except ControllerSourceError as error:
+        print(f"{error}\naerolang-sim: error: the controller does not compile", file=sys.stderr)
+        return 1
     except SimulationError as error:
         print(f"aerolang-sim: the simulation failed {error}", file=sys.stderr)
         return 1
     args.output.mkdir(parents=True, exist_ok=True)
     for name, result in results.items():
-        result.series.write_csv(args.output / f"{name}.csv")
-        (args.output / f"{name}.scenario.toml").write_text(result.scenario.to_toml())
+        _write_atomically(args.output / f"{name}.csv", result.series.write_csv)
+        _write_atomically(
+            args.output / f"{name}.scenario.toml",
+            lambda p, r=result: p.write_text(r.scenario.to_toml()),
+        )
     if not args.no_plots:
         from aerolang.sim.plots import write_plots
 

@@ -1,7 +1,9 @@
 """The paper's morphing-wing controller, written by hand in Python with the generated interface.
 
 It is the reference the AeroLang-generated controllers (Python and C) are checked against; it has
-exactly their attributes (sim/controller_io.py) and nothing else public.
+exactly their attributes (sim/controller_io.py) and nothing else public, and declares its interface
+(`__interface__`, docs/interface.md) in the schema a build carries: the simulator binds it by
+name and unit like any generated controller.
 
 - Measurement filter: first-order low-pass on CL and airspeed, time constant FILTER_TIME_CONSTANT,
   discretised by backward Euler, y += a (u - y) with a = T / (tau + T); initialised to the first
@@ -18,6 +20,8 @@ exactly their attributes (sim/controller_io.py) and nothing else public.
 """
 
 from math import isfinite
+
+from aerolang.ir.interface import declared
 
 KP = 0.5  # m per unit CL error
 KI = 0.1  # m/s per unit CL error
@@ -47,12 +51,35 @@ def camber_schedule(airspeed: float) -> float:
     return min(max(eta, CAMBER_MIN), CAMBER_MAX)
 
 
+def interface(period: float) -> dict:
+    """The interface document of a ReferenceController stepped every `period` seconds."""
+    return declared(
+        "reference_controller",
+        "ReferenceController",
+        period,
+        [
+            ("INPUT", "cl_meas", "F64", "1", 0.0),
+            ("INPUT", "airspeed", "F64", "m/s", 0.0),
+            ("INPUT", "span_meas", "F64", "m", 0.0),
+            ("INPUT", "camber_meas", "F64", "1", 0.0),
+            ("OUTPUT", "span_cmd", "F64", "m", SPAN_TRIM),
+            ("OUTPUT", "camber_cmd", "F64", "1", camber_schedule(12.0)),
+            ("OUTPUT", "fault", "BOOL", None, False),
+            ("OUTPUT", "mode", "I32", "1", MODE_STARTUP),
+        ],
+    )
+
+
 class ReferenceController:
     """Span PI + camber scheduler, stepped every `period` seconds."""
+
+    __interface__ = interface(0.01)
 
     def __init__(self, period: float = 0.01):
         if not period > 0.0:
             raise ValueError("controller period must be positive")
+        if period != 0.01:
+            self.__interface__ = interface(period)
         self._period = period
         self._filter_gain = period / (FILTER_TIME_CONSTANT + period)
         self._cl_filtered = 0.0

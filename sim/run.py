@@ -153,22 +153,33 @@ def initial_span(scenario: Scenario) -> float:
 
 
 def simulate(
-    scenario: Scenario, controller: object | None = None, progress: Progress | None = None
+    scenario: Scenario,
+    controller: object | None = None,
+    progress: Progress | None = None,
+    interface: dict | None = None,
 ) -> SimulationResult:
-    """Fly the scenario; `controller` defaults to the reference controller when control is enabled."""
+    """Fly the scenario; `controller` defaults to the reference controller when control is enabled.
+    It is bound through `interface` (a build's interface document), else its `__interface__`."""
     with single_threaded_blas():
-        return _fly(scenario, controller, progress)
+        return _fly(scenario, controller, progress, interface)
 
 
 def _fly(
-    scenario: Scenario, controller: object | None, progress: Progress | None
+    scenario: Scenario,
+    controller: object | None,
+    progress: Progress | None,
+    interface: dict | None = None,
 ) -> SimulationResult:
     started = time.perf_counter()
     if scenario.control.enabled and controller is None:
         controller = ReferenceController(scenario.simulation.controller_period)
     if not scenario.control.enabled and controller is not None:
         raise ScenarioError("control.enabled", "is false, but a controller was given")
-    port = ControllerPort(controller) if controller is not None else None
+    port = (
+        ControllerPort(controller, scenario.simulation.controller_period, interface)
+        if controller is not None
+        else None
+    )
 
     flight, wing, act = scenario.flight, scenario.wing, scenario.actuators
     dt, n_steps, stride = scenario.simulation.dt, scenario.n_steps, scenario.controller_stride

@@ -13,8 +13,11 @@ import math
 import re
 import tomllib
 from dataclasses import MISSING, dataclass, field, fields, replace
+from fractions import Fraction
 from pathlib import Path
 from typing import Any
+
+from aerolang.ir import interface
 
 AERO_MODELS = ("quasi_steady", "free_wake")
 SPACINGS = ("cosine", "uniform")
@@ -30,47 +33,17 @@ class ScenarioError(ValueError):
 
 
 # --- units -------------------------------------------------------------------------------------
-# Dimension exponents (kg, m, s) and the factor to SI of each accepted unit symbol.
-_UNIT_SYMBOLS: dict[str, tuple[tuple[int, int, int], float]] = {
-    "1": ((0, 0, 0), 1.0),
-    "rad": ((0, 0, 0), 1.0),
-    "deg": ((0, 0, 0), math.pi / 180.0),
-    "m": ((0, 1, 0), 1.0),
-    "cm": ((0, 1, 0), 1e-2),
-    "mm": ((0, 1, 0), 1e-3),
-    "km": ((0, 1, 0), 1e3),
-    "kg": ((1, 0, 0), 1.0),
-    "g": ((1, 0, 0), 1e-3),
-    "s": ((0, 0, 1), 1.0),
-    "ms": ((0, 0, 1), 1e-3),
-    "min": ((0, 0, 1), 60.0),
-    "h": ((0, 0, 1), 3600.0),
-    "N": ((1, 1, -2), 1.0),
-    "Pa": ((1, -1, -2), 1.0),
-    "kPa": ((1, -1, -2), 1e3),
-    "GPa": ((1, -1, -2), 1e9),
-}
-_FACTOR = re.compile(r"^([A-Za-z]+|1)(?:\^(-?\d+))?$")
+# A quantity is read with the compiler's unit grammar and table (docs/language.md section 3), so a
+# scenario accepts exactly the units a program does ("23.3 kt", "43.2 km/h", "2 deg", "17.18 N*m^2")
+# and converts them exactly, the exact result rounded once.
 _QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
 
 
-def parse_unit(text: str) -> tuple[tuple[int, int, int], float]:
-    """Dimension and SI factor of a unit expression such as 'kg/m^3', 'N*m^2', 'm s^-1', '1/s'."""
-    dimension, factor = [0, 0, 0], 1.0
-    sign = 1
-    for token in re.findall(r"[^\s*/]+|/", text.strip()):
-        if token == "/":
-            sign = -1
-            continue
-        match = _FACTOR.match(token)
-        if not match or match.group(1) not in _UNIT_SYMBOLS:
-            raise ValueError(f"unknown unit {token!r} in {text!r}")
-        power = sign * int(match.group(2) or 1)
-        base, scale = _UNIT_SYMBOLS[match.group(1)]
-        dimension = [d + power * b for d, b in zip(dimension, base)]
-        factor *= scale**power
-        sign = 1
-    return (dimension[0], dimension[1], dimension[2]), factor
+def _unit(path: str, text: str) -> dict:
+    try:
+        return interface.unit_record(interface.read_unit(text), text)
+    except interface.UnitTextError as error:
+        raise ScenarioError(path, str(error)) from None
 
 
 def _quantity(path: str, value: Any, unit: str) -> float:
@@ -85,15 +58,17 @@ def _quantity(path: str, value: Any, unit: str) -> float:
             raise ScenarioError(
                 path, f"expected a number or a quantity such as '1.0 {unit}', got {value!r}"
             )
-        number, given = float(match.group(1)), match.group(2) or "1"
+        given = match.group(2) or "1"
+        source, target = _unit(path, given), _unit(path, unit)
         try:
-            given_dimension, given_factor = parse_unit(given)
-        except ValueError as error:
-            raise ScenarioError(path, str(error)) from None
-        wanted_dimension, wanted_factor = parse_unit(unit)
-        if given_dimension != wanted_dimension:
-            raise ScenarioError(path, f"unit {given!r} is not a unit of {unit}")
-        value = number * given_factor / wanted_factor
+            convert = interface.Conversion.between(source, target)
+        except interface.UnitMismatch:
+            raise ScenarioError(
+                path,
+                f"unit {given!r} is of dimension {source['canonical']}, not a unit of "
+                f"{unit} ({target['canonical']})",
+            ) from None
+        value = convert.exact(Fraction(match.group(1)))  # "23.3" is the decimal, exactly
     value = float(value)
     if not math.isfinite(value):
         raise ScenarioError(path, f"must be finite, got {value!r}")

@@ -27,7 +27,7 @@ from aerolang.backends.python.emit import ModuleEmitter
 from aerolang.backends.python.runtime import PoolIndexError
 from aerolang.compiler import compile_source
 from aerolang.diagnostics import render_text
-from aerolang.ir import nodes
+from aerolang.ir import interface, nodes
 from aerolang.ir.types import Pool
 from aerolang.ir.walk import instructions
 from aerolang.toolchain.cffi_build import BuildError, Extension, build_cached
@@ -180,8 +180,11 @@ class CModule:
         self._classes: dict[str, type] = {}
         comps = {c.name: c for c in module.components}
         faults = _fault_sites(module)
+        # the interface (docs/interface.md) under the names this wrapper gives the fields
+        document = {**py.interface(), "target": "c-cffi"}
         for comp in module.components:
             cls = _component_class(comp, comps, symbols, py, self, faults)
+            cls.__interface__ = interface.component_document(document, comp.name)
             self._classes[comp.name] = cls
             setattr(self, py.module_scope[comp.name], cls)
         if module.instances:

@@ -16,7 +16,7 @@ from aerolang.backends.c.literals import c_type, const_literal, zero_literal
 from aerolang.backends.c.names import mangle_all
 from aerolang.backends.c.operands import operands
 from aerolang.backends.templating import render
-from aerolang.ir import nodes
+from aerolang.ir import interface, nodes
 from aerolang.ir.types import Pool
 from aerolang.ir.walk import instructions
 
@@ -78,17 +78,43 @@ def runtime_version() -> str:
 
 
 def emit_module(module: nodes.Module, out_dir: Path) -> list[Path]:
-    """Write <module>.h, <module>.c and the runtime files into out_dir; return their paths."""
+    """Write <module>.h, <module>.c, <module>.interface.json and the runtime files into out_dir;
+    return their paths."""
     header, source = generate(module)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
-    for name, content in ((f"{module.name}.h", header), (f"{module.name}.c", source)):
+    files = (
+        (f"{module.name}.h", header),
+        (f"{module.name}.c", source),
+        (f"{module.name}.interface.json", interface.to_json(interface_document(module))),
+    )
+    for name, content in files:
         path = out_dir / name
         path.write_text(content)
         written.append(path)
     for name in RUNTIME_FILES:
         written.append(Path(shutil.copyfile(runtime_dir() / name, out_dir / name)))
     return written
+
+
+def interface_document(module: nodes.Module) -> dict:
+    """The interface (LANGUAGE.md section 14) spelled with the C struct members and functions."""
+    symbols = sym.build(module)
+
+    def access(comp: nodes.Component) -> dict[str, str]:
+        s = symbols.components[comp.name]
+        loops = {f"loop {name}": function for name, function in s.loops.items()}
+        return {
+            "header": symbols.header,
+            "struct": s.c_type,
+            "init": s.init,
+            "step": s.step,
+            **loops,
+        }
+
+    return interface.document(
+        module, "c", lambda c, f: symbols.components[c.name].fields[f.name], access
+    )
 
 
 def generate(module: nodes.Module) -> tuple[str, str]:

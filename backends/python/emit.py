@@ -16,14 +16,16 @@ from aerolang.backends.python.names import PYTHON_KEYWORDS, Scope, python_name
 from aerolang.backends.python.operators import Printer
 from aerolang.backends.python.text import comment, string
 from aerolang.backends.templating import render
-from aerolang.ir import nodes, portable_math
+from aerolang.ir import interface, nodes, portable_math
 from aerolang.ir.passes.bounds import IndexRanges as Ranges
 from aerolang.ir.types import Bool, Float, Int, List, Pool
 from aerolang.ir.walk import instructions
 
 RUNTIME_MODULE = "aerolang.backends.python.runtime"
 PORTABLE_MODULE = "aerolang.ir.portable_math"
-GENERATED_NAMES = frozenset(runtime.__all__) | frozenset(portable_math.__all__)
+GENERATED_NAMES = (
+    frozenset(runtime.__all__) | frozenset(portable_math.__all__) | frozenset({"ClassVar"})
+)
 TICK = "_tick"
 
 
@@ -87,6 +89,7 @@ class ModuleEmitter:
         self.components = {c.name: c for c in module.components}
         self._ranges: dict[str, Ranges] = {}
         self._stored: dict[str, dict[str, str]] = {}
+        self._interface: dict | None = None
         self.const_values = {c.name: c.value.value for c in module.consts}
         self.names = {
             c.name: ComponentNames(c, self.module_scope[c.name], module_names)
@@ -116,11 +119,15 @@ class ModuleEmitter:
     def imports(self) -> list[str]:
         portable = sorted(n for n in self.used if self.exact and n in portable_math.__all__)
         local = sorted(n for n in self.used if n not in portable)
-        return [
+        generated = [
             _import_line(mod, names)
             for mod, names in sorted(((PORTABLE_MODULE, portable), (RUNTIME_MODULE, local)))
             if names
         ]
+        if not self.m.components:
+            return generated
+        # the standard library in a group of its own, as isort orders them
+        return ["from typing import ClassVar", *([""] if generated else []), *generated]
 
     def printer(self, comp: nodes.Component, local_name, ranges) -> Printer:
         return Printer(
@@ -171,6 +178,7 @@ class ModuleEmitter:
         return {
             "name": names.class_name,
             "doc": comment(self.class_doc(comp)),
+            "interface": self.interface_lines(comp),
             "slots": _slots(members),
             "properties": [
                 f'{names[f.name]} = {self.need("binary32_field")}("{stored[f.name]}")  # '
@@ -184,6 +192,28 @@ class ModuleEmitter:
             + [self.loop(comp, loop) for loop in comp.loops],
             "step": self.step(comp),
         }
+
+    def interface_lines(self, comp: nodes.Component) -> list[str]:
+        """`__interface__` (LANGUAGE.md section 14): the module's interface document restricted to
+        this class, spelled with its Python attribute names."""
+        doc = interface.component_document(self.interface(), comp.name)
+        return f"__interface__: ClassVar[dict] = {python_literal(doc)}".split("\n")
+
+    def interface(self) -> dict:
+        """The module's interface document, spelled with the Python names."""
+        if self._interface is None:
+            self._interface = interface.document(
+                self.m,
+                "py-exact" if self.exact else "py",
+                lambda c, f: self.names[c.name][f.name],
+                self.access,
+            )
+        return self._interface
+
+    def access(self, comp: nodes.Component) -> dict[str, str]:
+        names = self.names[comp.name]
+        loops = {f"loop {name}": method for name, method in names.loops.items()}
+        return {"class": names.class_name, "step": "step", **loops}
 
     def stored_binary32(self, comp: nodes.Component) -> dict[str, str]:
         """Under --exact, an F32 PARAM or INPUT, which the environment writes, is a property that
@@ -372,6 +402,29 @@ class ModuleEmitter:
             "doc": comment(f"One base tick ({_seconds(comp.base_tick_seconds)}): {order}."),
             "body": body,
         }
+
+
+def python_literal(value, indent: int = 0) -> str:
+    """A JSON value as a Python literal (strings by text.string, the one escaping of text into
+    Python): on one line when it fits in 88 columns after `indent` (and the class body's 4), else one member per line."""
+    if isinstance(value, bool) or value is None:
+        return repr(value)
+    if isinstance(value, str):
+        return string(value)
+    if isinstance(value, (int, float)):
+        return repr(value)
+    pairs = isinstance(value, dict)
+    members = (
+        [f"{string(k)}: {python_literal(v, indent + 4)}" for k, v in value.items()]
+        if pairs
+        else [python_literal(v, indent + 4) for v in value]
+    )
+    opening, closing = "{}" if pairs else "[]"
+    flat = opening + ", ".join(members) + closing
+    if indent + len(flat) <= 88 and "\n" not in flat:
+        return flat
+    pad = " " * (indent + 4)
+    return opening + "\n" + "".join(f"{pad}{m},\n" for m in members) + " " * indent + closing
 
 
 def _slots(members: list[str]) -> str:

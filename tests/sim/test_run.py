@@ -6,6 +6,7 @@ import sys
 
 import numpy as np
 import pytest
+from aerolang.ir.interface import declared
 from aerolang.sim import reference_controller as ref
 from aerolang.sim.__main__ import main as cli_main
 from aerolang.sim.aeroelastic import CoupledAero
@@ -114,8 +115,26 @@ def test_morphing_loop_regulates_cl_with_the_reference_controller():
     assert m.cl_rmse < simulate(rigid(6.0)).metrics.cl_rmse
 
 
+def minimal_interface(period: float = 0.01, **units: str) -> dict:
+    """A hand-written controller's interface: the required signals, no fault, no mode."""
+    unit = {"cl_meas": "1", "airspeed": "m/s", "span_meas": "m", "camber_meas": "1"}
+    unit |= {"span_cmd": "m", "camber_cmd": "1"}
+    unit |= units
+    return declared(
+        "tests",
+        "MinimalController",
+        period,
+        [
+            ("OUTPUT" if name.endswith("_cmd") else "INPUT", name, "F64", u, 0.0)
+            for name, u in unit.items()
+        ],
+    )
+
+
 class MinimalController:
     """Only the required attributes: no fault, no mode."""
+
+    __interface__ = minimal_interface()
 
     def __init__(self):
         self.cl_meas = self.airspeed = self.span_meas = self.camber_meas = 0.0
@@ -128,6 +147,7 @@ class MinimalController:
 
 def test_any_object_with_the_interface_flies_and_the_period_is_honoured():
     controller = MinimalController()
+    controller.__interface__ = minimal_interface(0.05)
     result = simulate(short(2.0, simulation={"controller_period": 0.05}), controller)
     assert controller.calls == 200 // 5 == result.controller_calls
     assert 0.0 < result.controller_time < result.wall_time
@@ -138,11 +158,15 @@ def test_any_object_with_the_interface_flies_and_the_period_is_honoured():
 
 def test_controller_without_the_interface_is_rejected():
     class NoCommands:
+        __interface__ = minimal_interface()
+
         def step(self):
             pass
 
     with pytest.raises(ControllerInterfaceError, match="span_cmd"):
         simulate(short(1.0), NoCommands())
+    with pytest.raises(ControllerInterfaceError, match="declares no interface"):
+        simulate(short(1.0), type("Bare", (), {"step": lambda self: None})())
     with pytest.raises(ScenarioError, match="control.enabled"):
         simulate(rigid(1.0), MinimalController())
 

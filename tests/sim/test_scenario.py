@@ -4,6 +4,7 @@ import tomllib
 from pathlib import Path
 
 import pytest
+from aerolang.ir.interface import read_unit
 from aerolang.sim.scenario import (
     FlightConfig,
     Scenario,
@@ -11,7 +12,6 @@ from aerolang.sim.scenario import (
     SimulationConfig,
     WingConfig,
     field_reference,
-    parse_unit,
 )
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -36,7 +36,9 @@ def test_defaults_are_the_case_study():
         ("airspeed = 12.5", 12.5),
         ('airspeed = "12.5 m/s"', 12.5),
         ('airspeed = "45 km/h"', 12.5),
-        ('airspeed = "1250 cm s^-1"', 12.5),
+        ('airspeed = "1250 cm*s^-1"', 12.5),
+        ('airspeed = "23.3 kt"', 23.3 * 1852 / 3600),
+        ('airspeed = "0.75 km/min"', 12.5),
     ],
 )
 def test_quantities_convert_to_the_documented_unit(tmp_path, text, value):
@@ -45,9 +47,28 @@ def test_quantities_convert_to_the_documented_unit(tmp_path, text, value):
     assert Scenario.from_toml(path).flight.airspeed == pytest.approx(value)
 
 
+def test_quantities_are_read_with_the_compilers_unit_table():
+    """One unit system: a scenario knows exactly the units a program does, converts them exactly
+    (the decimal as written times the exact factor, rounded once) and refuses with its words."""
+    from fractions import Fraction
+
+    assert FlightConfig(airspeed="23.3 kt").airspeed == float(
+        Fraction("23.3") * Fraction(1852, 3600)
+    )
+    assert WingConfig(initial_span="2.75 ft", span_max="1 m").initial_span == 0.8382
+    with pytest.raises(
+        ScenarioError, match=r"'flight.airspeed': unknown unit 'kts' \(did you mean 'kt'\?\)"
+    ):
+        FlightConfig(airspeed="23.3 kts")
+    with pytest.raises(ScenarioError, match="'flight.airspeed': unknown unit 'furlong'"):
+        FlightConfig(airspeed="3 furlong/s")
+    with pytest.raises(ScenarioError, match="'flight.mass': .*not a unit expression"):
+        FlightConfig(mass="1 kg = 2")
+
+
 def test_compound_units():
-    assert parse_unit("kg/m^3") == ((1, -3, 0), 1.0)
-    assert parse_unit("N*m^2")[0] == (1, 3, -2)
+    assert read_unit("kg/m^3").dims == (1, -3, 0, 0, 0, 0, 0)
+    assert read_unit("N*m^2").dims == (1, 3, -2, 0, 0, 0, 0)
     assert (
         Scenario.from_dict(
             {"flight": {"air_density": "1.225 kg/m^3", "mass": "1250 g"}}

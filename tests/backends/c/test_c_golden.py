@@ -19,6 +19,7 @@ def test_emit_writes_the_runtime_next_to_the_generated_files(tmp_path):
         [
             f"{compile_c(ALL_PROGRAMS[0]).name}.h",
             f"{compile_c(ALL_PROGRAMS[0]).name}.c",
+            f"{compile_c(ALL_PROGRAMS[0]).name}.interface.json",
             *emit.RUNTIME_FILES,
         ]
     )

@@ -1,6 +1,8 @@
 """Nesting the language allows (docs/language.md, "Programs": at least 256 levels) against Python's
 own limits: 200 nested brackets in an expression, 100 levels of indentation."""
 
+import re
+
 from aerolang.backends.python.emit import emit_module
 from hypothesis import given
 from hypothesis import strategies as st
@@ -34,7 +36,7 @@ def test_a_long_flat_chain_is_one_expression(tmp_path):
         f"    y = {' + '.join(['x'] * 2000)}\n  END\nEND\n"
     )
     (path,) = _generate(text, tmp_path)
-    assert "_t" not in path.read_text()
+    assert re.search(r"\b_t\d", path.read_text()) is None  # no temporaries
     s = import_file(path).S()
     s.x = 0.5
     s.step()

@@ -3,6 +3,8 @@
 # --exact for binary32 arithmetic bit-identical to the C backend.
 """AeroLang MODULE functions, units erased: every value is a plain number in its declared unit."""
 
+from typing import ClassVar
+
 from aerolang.backends.python.runtime import (
     acos,
     asin,
@@ -23,6 +25,27 @@ from aerolang.backends.python.runtime import (
 
 class Math:
     """COMPONENT Math (functions.aero:5): no LOOP."""
+
+    __interface__: ClassVar[dict] = {
+        'schema': 'aerolang-interface',
+        'version': 1,
+        'module': 'functions',
+        'source': 'functions.aero',
+        'target': 'py',
+        'embedded': False,
+        'components': [
+            {
+                'name': 'Math',
+                'embedded': False,
+                'base_tick': None,
+                'loops': [],
+                'signals': [],
+                'instances': [],
+                'access': {'class': 'Math', 'step': 'step'},
+            },
+        ],
+        'instances': [],
+    }
 
     def __init__(self) -> None:
         pass

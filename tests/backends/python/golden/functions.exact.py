@@ -3,6 +3,8 @@
 # the functions are AeroLang's portable implementations, so results are bit-identical to the C backend.
 """AeroLang MODULE functions, units erased: every value is a plain number in its declared unit."""
 
+from typing import ClassVar
+
 from aerolang.backends.python.runtime import f32, floor, isfinite, isnan, sqrt
 from aerolang.ir.portable_math import (
     acos,
@@ -22,6 +24,27 @@ from aerolang.ir.portable_math import (
 
 class Math:
     """COMPONENT Math (functions.aero:5): no LOOP."""
+
+    __interface__: ClassVar[dict] = {
+        'schema': 'aerolang-interface',
+        'version': 1,
+        'module': 'functions',
+        'source': 'functions.aero',
+        'target': 'py-exact',
+        'embedded': False,
+        'components': [
+            {
+                'name': 'Math',
+                'embedded': False,
+                'base_tick': None,
+                'loops': [],
+                'signals': [],
+                'instances': [],
+                'access': {'class': 'Math', 'step': 'step'},
+            },
+        ],
+        'instances': [],
+    }
 
     def __init__(self) -> None:
         pass

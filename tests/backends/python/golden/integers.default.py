@@ -3,6 +3,8 @@
 # --exact for binary32 arithmetic bit-identical to the C backend.
 """AeroLang MODULE integers, units erased: every value is a plain number in its declared unit."""
 
+from typing import ClassVar
+
 from aerolang.backends.python.runtime import (
     float_div,
     floor_div_i32,
@@ -14,6 +16,27 @@ from aerolang.backends.python.runtime import (
 
 class Arith:
     """COMPONENT Arith (integers.aero:5): no LOOP."""
+
+    __interface__: ClassVar[dict] = {
+        'schema': 'aerolang-interface',
+        'version': 1,
+        'module': 'integers',
+        'source': 'integers.aero',
+        'target': 'py',
+        'embedded': False,
+        'components': [
+            {
+                'name': 'Arith',
+                'embedded': False,
+                'base_tick': None,
+                'loops': [],
+                'signals': [],
+                'instances': [],
+                'access': {'class': 'Arith', 'step': 'step'},
+            },
+        ],
+        'instances': [],
+    }
 
     def __init__(self) -> None:
         pass

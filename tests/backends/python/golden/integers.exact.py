@@ -3,6 +3,8 @@
 # the functions are AeroLang's portable implementations, so results are bit-identical to the C backend.
 """AeroLang MODULE integers, units erased: every value is a plain number in its declared unit."""
 
+from typing import ClassVar
+
 from aerolang.backends.python.runtime import (
     f32,
     float_div,
@@ -15,6 +17,27 @@ from aerolang.backends.python.runtime import (
 
 class Arith:
     """COMPONENT Arith (integers.aero:5): no LOOP."""
+
+    __interface__: ClassVar[dict] = {
+        'schema': 'aerolang-interface',
+        'version': 1,
+        'module': 'integers',
+        'source': 'integers.aero',
+        'target': 'py-exact',
+        'embedded': False,
+        'components': [
+            {
+                'name': 'Arith',
+                'embedded': False,
+                'base_tick': None,
+                'loops': [],
+                'signals': [],
+                'instances': [],
+                'access': {'class': 'Arith', 'step': 'step'},
+            },
+        ],
+        'instances': [],
+    }
 
     def __init__(self) -> None:
         pass

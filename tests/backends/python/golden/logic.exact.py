@@ -3,11 +3,150 @@
 # the functions are AeroLang's portable implementations, so results are bit-identical to the C backend.
 """AeroLang MODULE logic, units erased: every value is a plain number in its declared unit."""
 
+from typing import ClassVar
+
 from aerolang.backends.python.runtime import wrap_i32
 
 
 class Flow:
     """COMPONENT Flow (logic.aero:5): one rate group, base tick 1 s."""
+
+    __interface__: ClassVar[dict] = {
+        'schema': 'aerolang-interface',
+        'version': 1,
+        'module': 'logic',
+        'source': 'logic.aero',
+        'target': 'py-exact',
+        'embedded': False,
+        'components': [
+            {
+                'name': 'Flow',
+                'embedded': False,
+                'base_tick': {'seconds': '1', 'value': 1.0},
+                'loops': [{'name': 'run', 'period': {'seconds': '1', 'value': 1.0}, 'every': 1}],
+                'signals': [
+                    {
+                        'name': 'x',
+                        'kind': 'INPUT',
+                        'type': 'F64',
+                        'written': 'F64',
+                        'precision': 'F64',
+                        'container': None,
+                        'unit': {
+                            'written': '1',
+                            'canonical': '1',
+                            'dimension': {},
+                            'factor': '1',
+                            'factor_pi': 0,
+                            'factor_value': 1.0,
+                            'offset': '0',
+                            'offset_value': 0.0,
+                            'point': False,
+                        },
+                        'initial': 0.0,
+                        'bounds': None,
+                        'line': 6,
+                        'symbol': 'x',
+                    },
+                    {
+                        'name': 'calls',
+                        'kind': 'STATE',
+                        'type': 'I32',
+                        'written': 'I32',
+                        'precision': 'I32',
+                        'container': None,
+                        'unit': {
+                            'written': '1',
+                            'canonical': '1',
+                            'dimension': {},
+                            'factor': '1',
+                            'factor_pi': 0,
+                            'factor_value': 1.0,
+                            'offset': '0',
+                            'offset_value': 0.0,
+                            'point': False,
+                        },
+                        'initial': 0,
+                        'bounds': None,
+                        'line': 7,
+                        'symbol': 'calls',
+                    },
+                    {
+                        'name': 'total',
+                        'kind': 'STATE',
+                        'type': 'F64',
+                        'written': 'F64',
+                        'precision': 'F64',
+                        'container': None,
+                        'unit': {
+                            'written': '1',
+                            'canonical': '1',
+                            'dimension': {},
+                            'factor': '1',
+                            'factor_pi': 0,
+                            'factor_value': 1.0,
+                            'offset': '0',
+                            'offset_value': 0.0,
+                            'point': False,
+                        },
+                        'initial': 0.0,
+                        'bounds': None,
+                        'line': 8,
+                        'symbol': 'total',
+                    },
+                    {
+                        'name': 'result',
+                        'kind': 'OUTPUT',
+                        'type': 'I32',
+                        'written': 'I32',
+                        'precision': 'I32',
+                        'container': None,
+                        'unit': {
+                            'written': '1',
+                            'canonical': '1',
+                            'dimension': {},
+                            'factor': '1',
+                            'factor_pi': 0,
+                            'factor_value': 1.0,
+                            'offset': '0',
+                            'offset_value': 0.0,
+                            'point': False,
+                        },
+                        'initial': 0,
+                        'bounds': None,
+                        'line': 9,
+                        'symbol': 'result',
+                    },
+                    {
+                        'name': 'picked',
+                        'kind': 'OUTPUT',
+                        'type': 'F64',
+                        'written': 'F64',
+                        'precision': 'F64',
+                        'container': None,
+                        'unit': {
+                            'written': '1',
+                            'canonical': '1',
+                            'dimension': {},
+                            'factor': '1',
+                            'factor_pi': 0,
+                            'factor_value': 1.0,
+                            'offset': '0',
+                            'offset_value': 0.0,
+                            'point': False,
+                        },
+                        'initial': 0.0,
+                        'bounds': None,
+                        'line': 10,
+                        'symbol': 'picked',
+                    },
+                ],
+                'instances': [],
+                'access': {'class': 'Flow', 'step': 'step', 'loop run': 'step_run'},
+            },
+        ],
+        'instances': [],
+    }
 
     __slots__ = ("calls", "picked", "result", "total", "x")
 

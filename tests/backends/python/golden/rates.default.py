@@ -3,11 +3,172 @@
 # --exact for binary32 arithmetic bit-identical to the C backend.
 """AeroLang MODULE rates, units erased: every value is a plain number in its declared unit."""
 
+from typing import ClassVar
+
 from aerolang.backends.python.runtime import wrap_i32
 
 
 class Scheduler:
     """COMPONENT Scheduler (rates.aero:4): 3 rate groups, base tick 0.01 s."""
+
+    __interface__: ClassVar[dict] = {
+        'schema': 'aerolang-interface',
+        'version': 1,
+        'module': 'rates',
+        'source': 'rates.aero',
+        'target': 'py',
+        'embedded': False,
+        'components': [
+            {
+                'name': 'Scheduler',
+                'embedded': False,
+                'base_tick': {'seconds': '1/100', 'value': 0.01},
+                'loops': [
+                    {
+                        'name': 'fast',
+                        'period': {'seconds': '1/100', 'value': 0.01},
+                        'every': 1,
+                    },
+                    {
+                        'name': 'medium',
+                        'period': {'seconds': '1/50', 'value': 0.02},
+                        'every': 2,
+                    },
+                    {
+                        'name': 'slow',
+                        'period': {'seconds': '1/20', 'value': 0.05},
+                        'every': 5,
+                    },
+                ],
+                'signals': [
+                    {
+                        'name': 'fast_runs',
+                        'kind': 'OUTPUT',
+                        'type': 'I32',
+                        'written': 'I32',
+                        'precision': 'I32',
+                        'container': None,
+                        'unit': {
+                            'written': '1',
+                            'canonical': '1',
+                            'dimension': {},
+                            'factor': '1',
+                            'factor_pi': 0,
+                            'factor_value': 1.0,
+                            'offset': '0',
+                            'offset_value': 0.0,
+                            'point': False,
+                        },
+                        'initial': 0,
+                        'bounds': None,
+                        'line': 5,
+                        'symbol': 'fast_runs',
+                    },
+                    {
+                        'name': 'medium_runs',
+                        'kind': 'OUTPUT',
+                        'type': 'I32',
+                        'written': 'I32',
+                        'precision': 'I32',
+                        'container': None,
+                        'unit': {
+                            'written': '1',
+                            'canonical': '1',
+                            'dimension': {},
+                            'factor': '1',
+                            'factor_pi': 0,
+                            'factor_value': 1.0,
+                            'offset': '0',
+                            'offset_value': 0.0,
+                            'point': False,
+                        },
+                        'initial': 0,
+                        'bounds': None,
+                        'line': 6,
+                        'symbol': 'medium_runs',
+                    },
+                    {
+                        'name': 'slow_runs',
+                        'kind': 'OUTPUT',
+                        'type': 'I32',
+                        'written': 'I32',
+                        'precision': 'I32',
+                        'container': None,
+                        'unit': {
+                            'written': '1',
+                            'canonical': '1',
+                            'dimension': {},
+                            'factor': '1',
+                            'factor_pi': 0,
+                            'factor_value': 1.0,
+                            'offset': '0',
+                            'offset_value': 0.0,
+                            'point': False,
+                        },
+                        'initial': 0,
+                        'bounds': None,
+                        'line': 7,
+                        'symbol': 'slow_runs',
+                    },
+                    {
+                        'name': 'order',
+                        'kind': 'OUTPUT',
+                        'type': 'I32',
+                        'written': 'I32',
+                        'precision': 'I32',
+                        'container': None,
+                        'unit': {
+                            'written': '1',
+                            'canonical': '1',
+                            'dimension': {},
+                            'factor': '1',
+                            'factor_pi': 0,
+                            'factor_value': 1.0,
+                            'offset': '0',
+                            'offset_value': 0.0,
+                            'point': False,
+                        },
+                        'initial': 0,
+                        'bounds': None,
+                        'line': 8,
+                        'symbol': 'order',
+                    },
+                    {
+                        'name': 'clock',
+                        'kind': 'STATE',
+                        'type': 'F64@s',
+                        'written': 'F64@s',
+                        'precision': 'F64',
+                        'container': None,
+                        'unit': {
+                            'written': 's',
+                            'canonical': 's',
+                            'dimension': {'s': 1},
+                            'factor': '1',
+                            'factor_pi': 0,
+                            'factor_value': 1.0,
+                            'offset': '0',
+                            'offset_value': 0.0,
+                            'point': False,
+                        },
+                        'initial': 0.0,
+                        'bounds': None,
+                        'line': 9,
+                        'symbol': 'clock',
+                    },
+                ],
+                'instances': [],
+                'access': {
+                    'class': 'Scheduler',
+                    'step': 'step',
+                    'loop fast': 'step_fast',
+                    'loop medium': 'step_medium',
+                    'loop slow': 'step_slow',
+                },
+            },
+        ],
+        'instances': [{'name': 'scheduler', 'component': 'Scheduler', 'params': {}}],
+    }
 
     __slots__ = ("_tick", "clock", "fast_runs", "medium_runs", "order", "slow_runs")
 
@@ -48,6 +209,41 @@ class Scheduler:
 
 class Idle:
     """COMPONENT Idle (rates.aero:28): no LOOP."""
+
+    __interface__: ClassVar[dict] = {
+        'schema': 'aerolang-interface',
+        'version': 1,
+        'module': 'rates',
+        'source': 'rates.aero',
+        'target': 'py',
+        'embedded': False,
+        'components': [
+            {
+                'name': 'Idle',
+                'embedded': False,
+                'base_tick': None,
+                'loops': [],
+                'signals': [
+                    {
+                        'name': 'untouched',
+                        'kind': 'STATE',
+                        'type': 'BOOL',
+                        'written': 'BOOL',
+                        'precision': 'BOOL',
+                        'container': None,
+                        'unit': None,
+                        'initial': True,
+                        'bounds': None,
+                        'line': 29,
+                        'symbol': 'untouched',
+                    },
+                ],
+                'instances': [],
+                'access': {'class': 'Idle', 'step': 'step'},
+            },
+        ],
+        'instances': [{'name': 'scheduler', 'component': 'Scheduler', 'params': {}}],
+    }
 
     __slots__ = ("untouched",)
 
