@@ -19,6 +19,7 @@ EXAMPLES = """examples:
   aerolangc examples/pitch.aero --target py -o build/py
   aerolangc examples/pitch.aero --target c -o build/c
   aerolangc check prog.aero --diagnostics json
+  aerolangc analyze examples/pitch.aero --cpu cortex-m4f --clock 168MHz   timing (docs/timing.md)
 """
 
 
@@ -69,6 +70,10 @@ def main(argv: list[str] | None = None) -> int:
         return _guarded(main_of, argv[1:])
     if argv[:1] == ["units"]:
         return _units(argv[1:])
+    if argv[:1] == ["analyze"]:
+        from aerolang.timing.cli import main as analyze_main
+
+        return _guarded(analyze_main, argv[1:])
     check_only = bool(argv) and argv[0] == "check"
     if check_only:
         argv = argv[1:]
