@@ -39,7 +39,9 @@ def parse_clock(text: str) -> Fraction:
     """`168MHz`, `480 MHz`, `16000000`, `32.768kHz` -> Hz (exact)."""
     m = _CLOCK.match(text)
     if m is None:
-        raise ClockError(f"bad clock {text!r}: expected a frequency such as 168MHz, 480MHz or 16000000Hz")
+        raise ClockError(
+            f"bad clock {text!r}: expected a frequency such as 168MHz, 480MHz or 16000000Hz"
+        )
     hz = Fraction(m.group(1)) * _SCALE[(m.group(2) or "hz").lower()]
     if hz <= 0:
         raise ClockError(f"bad clock {text!r}: the frequency must be positive")
@@ -182,11 +184,19 @@ def analyze_module(
                 try:
                     fb = analysis.function(fn)
                 except loops.Refusal as err:
-                    result.refused.append(Refused(err.span or lp.span, f"LOOP {lp.name}: {err.message}", err.detail))
+                    result.refused.append(
+                        Refused(
+                            err.span or lp.span,
+                            f"LOOP {lp.name} cannot be bounded: {err.message}",
+                            err.detail,
+                        )
+                    )
                     failed = True
                     continue
                 except paths.Unbounded as err:
-                    result.refused.append(Refused(lp.span, f"LOOP {lp.name} cannot be bounded", str(err)))
+                    result.refused.append(
+                        Refused(lp.span, f"LOOP {lp.name} cannot be bounded", str(err))
+                    )
                     failed = True
                     continue
                 timed.append(LoopTiming(lp.name, lp.span, lp.period_seconds, lp.every, fn, fb))
@@ -196,14 +206,25 @@ def analyze_module(
             try:
                 step = analysis.function(cs.step)
                 nothing = {
-                    f: paths.FunctionBound(f, 0, 0, 0, frozenset(), frozenset(), 0) for f in loop_fns
+                    f: paths.FunctionBound(f, 0, 0, 0, frozenset(), frozenset(), 0)
+                    for f in loop_fns
                 }
                 dispatch = paths.Analysis(image, model, bounds, overrides=nothing).function(cs.step)
             except (loops.Refusal, paths.Unbounded) as err:
-                result.refused.append(Refused(comp.span, f"{comp.name}: step() cannot be bounded", str(err)))
+                result.refused.append(
+                    Refused(comp.span, f"{comp.name}: step() cannot be bounded", str(err))
+                )
                 continue
             result.components.append(
-                ComponentTiming(comp.name, comp.span, comp.base_tick_seconds or Fraction(0), tuple(timed), step, dispatch, cs.step)
+                ComponentTiming(
+                    comp.name,
+                    comp.span,
+                    comp.base_tick_seconds or Fraction(0),
+                    tuple(timed),
+                    step,
+                    dispatch,
+                    cs.step,
+                )
             )
     finally:
         if tmp is not None:

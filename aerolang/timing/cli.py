@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import tempfile
 from fractions import Fraction
 from pathlib import Path
 
@@ -38,9 +39,15 @@ def _parser() -> argparse.ArgumentParser:
         "--schedule", choices=("executive", "rms"), default="executive",
         help="the reading that decides E0510: the generated executive (default) or one RMS task per LOOP",
     )  # fmt: skip
-    p.add_argument("--measure", action="store_true", help="also run each loop under QEMU and report the largest instruction count")
+    p.add_argument(
+        "--measure",
+        action="store_true",
+        help="also run each loop under QEMU and report the largest instruction count",
+    )
     p.add_argument("--plot", metavar="PNG", help="write a Gantt chart of the hyperperiod")
-    p.add_argument("--diagnostics", choices=("text", "json"), default="text", help="diagnostic format")
+    p.add_argument(
+        "--diagnostics", choices=("text", "json"), default="text", help="diagnostic format"
+    )
     return p
 
 
@@ -54,7 +61,9 @@ def main(argv: list[str]) -> int:
     if args.wait_states < 0:
         parser.error("--wait-states: must be 0 or more")
     if args.cpu == "cortex-m7" and args.wait_states:
-        parser.error("--wait-states: the Cortex-M7 model places code and data in TCM (no wait states)")
+        parser.error(
+            "--wait-states: the Cortex-M7 model places code and data in TCM (no wait states)"
+        )
     try:
         data = Path(args.file).read_bytes()
     except OSError as err:
@@ -88,9 +97,6 @@ def _run(args, data: bytes, clock: Fraction) -> int:
     if not any(c.loops for c in module.components):
         print(f"{args.file}: no component with a LOOP: nothing to analyze", file=sys.stderr)
         return 0
-    work_dir = None
-    import tempfile
-
     with tempfile.TemporaryDirectory(prefix="aero-analyze-") as tmp:
         work = Path(tmp)
         main_c = None
@@ -101,12 +107,21 @@ def _run(args, data: bytes, clock: Fraction) -> int:
         try:
             timing = analyze.analyze_module(module, args.cpu, clock, args.wait_states, work, main_c)
         except analyze.BuildError as err:
-            print(f"{args.file}: error: the generated C does not build for {args.cpu}:\n{err}", file=sys.stderr)
+            print(
+                f"{args.file}: error: the generated C does not build for {args.cpu}:\n{err}",
+                file=sys.stderr,
+            )
             return 1
         for r in timing.refused:
-            diags.error("E0511", f"timing: {r.message}", r.span, note(r.detail), help_(
-                "give the loop constant bounds (a FOR over constants), or keep the routine out of the LOOP"
-            ))
+            diags.error(
+                "E0511",
+                f"timing: {r.message}",
+                r.span,
+                note(r.detail),
+                help_(
+                    "give the loop constant bounds (a FOR over constants), or keep the routine out of the LOOP"
+                ),
+            )
         measured: dict[tuple[str, str], int] = {}
         if args.measure and not timing.refused:
             from aerolang.timing import disasm, measure
@@ -115,7 +130,9 @@ def _run(args, data: bytes, clock: Fraction) -> int:
             for comp in timing.components:
                 for lp in comp.loops:
                     try:
-                        measured[(comp.name, lp.name)] = measure.measure(timing.elf, image, lp.function, work).most
+                        measured[(comp.name, lp.name)] = measure.measure(
+                            timing.elf, image, lp.function, work
+                        ).most
                     except measure.MeasureError as err:
                         print(f"{args.file}: error: --measure: {err}", file=sys.stderr)
                         return 1
@@ -128,12 +145,13 @@ def _run(args, data: bytes, clock: Fraction) -> int:
             try:
                 plot.gantt(figs, timing, Path(args.plot))
             except OSError as err:
-                print(f"aerolangc: cannot write {args.plot}: {err.strerror or err}", file=sys.stderr)
+                print(
+                    f"aerolangc: cannot write {args.plot}: {err.strerror or err}", file=sys.stderr
+                )
                 return 2
-        del work_dir
     if args.json:
         print(json.dumps(_json(timing, figs, measured, args), indent=2))
-    else:
+    elif figs:
         _text(timing, figs, measured, args)
     _emit(diags, result, args.diagnostics)
     return 1 if diags.has_errors else 0
@@ -143,7 +161,7 @@ def _judge(f: analyze.ComponentFigures, args, diags: Diagnostics, clock: Fractio
     c = f.timing
     base_s = c.base_tick_s
     busy_s = Fraction(f.busiest.cycles) / clock
-    if not f.executive_ok:
+    if args.schedule == "executive" and not f.executive_ok:
         diags.error(
             "E0510",
             f"timing: {c.name}.step() overloads the processor: at tick {f.busiest.tick} it runs "
@@ -151,7 +169,9 @@ def _judge(f: analyze.ComponentFigures, args, diags: Diagnostics, clock: Fractio
             f"more than the base tick of {_fmt_time(base_s)} ({float(f.base_tick_cycles):g} cycles at {_fmt_hz(clock)})",
             c.span,
             note(f"load {float(busy_s / base_s):.1%} of the base tick on {args.cpu}"),
-            help_("lengthen the loop periods, move work to a slower loop, or choose a faster core or clock"),
+            help_(
+                "lengthen the loop periods, move work to a slower loop, or choose a faster core or clock"
+            ),
         )
     if args.schedule == "rms" and not f.rms_ok:
         for lf in f.loops:
@@ -161,7 +181,9 @@ def _judge(f: analyze.ComponentFigures, args, diags: Diagnostics, clock: Fractio
                     f"timing: LOOP {lf.timing.name} misses its deadline under rate-monotonic scheduling: "
                     f"its response time exceeds its period of {_fmt_time(lf.timing.period_s)}",
                     lf.timing.span,
-                    note(f"utilisation {float(f.utilisation):.1%}, Liu-Layland bound {f.liu_layland:.1%}"),
+                    note(
+                        f"utilisation {float(f.utilisation):.1%}, Liu-Layland bound {f.liu_layland:.1%}"
+                    ),
                     note(RMS_WARNING),
                 )
 
@@ -185,7 +207,9 @@ def _loop_json(lf: analyze.LoopFigures, clock: Fraction, measured: dict, comp: s
         "wcet_instructions": b.instructions,
         "wcet_s": float(lf.wcet_s),
         "stack_bytes": b.stack,
-        "response_time_s": None if lf.response_cycles is None else float(lf.response_cycles / clock),
+        "response_time_s": None
+        if lf.response_cycles is None
+        else float(lf.response_cycles / clock),
         "utilisation": float(lf.utilisation),
     }
     if (comp, lf.timing.name) in measured:
@@ -243,7 +267,9 @@ def _text(timing: analyze.ModuleTiming, figs, measured, args) -> None:
     for line in timing.model.describe():
         print(f"  - {line}", file=out)
     if timing.assumptions:
-        print("assumptions (library loops bounded by shipped annotations, docs/timing.md):", file=out)
+        print(
+            "assumptions (library loops bounded by shipped annotations, docs/timing.md):", file=out
+        )
         for a in timing.assumptions:
             print(f"  - {a}", file=out)
     for f in figs:
@@ -260,7 +286,11 @@ def _text(timing: analyze.ModuleTiming, figs, measured, args) -> None:
         print(head, file=out)
         for lf in f.loops:
             b = lf.timing.bound
-            r = "miss" if lf.response_cycles is None else _fmt_time(lf.response_cycles / timing.clock_hz)
+            r = (
+                "miss"
+                if lf.response_cycles is None
+                else _fmt_time(lf.response_cycles / timing.clock_hz)
+            )
             row = (
                 f"  {lf.timing.name:<16}{_fmt_time(lf.timing.period_s):>10}{b.cycles:>13}{b.instructions:>12}"
                 f"{_fmt_time(lf.wcet_s):>12}{b.stack:>6} B{float(lf.utilisation):>9.2%}{r:>12}"
@@ -278,7 +308,11 @@ def _text(timing: analyze.ModuleTiming, figs, measured, args) -> None:
             file=out,
         )
         rms = "schedulable" if f.rms_ok else "NOT schedulable"
-        ll = "passes" if f.utilisation <= Fraction(f.liu_layland).limit_denominator(10**12) else "fails (not decisive)"
+        ll = (
+            "passes"
+            if f.utilisation <= Fraction(f.liu_layland).limit_denominator(10**12)
+            else "fails (not decisive)"
+        )
         print(
             f"  (b) rate-monotonic, one task per LOOP: U = {float(f.utilisation):.2%}, Liu-Layland bound "
             f"{f.liu_layland:.2%} ({ll}); response-time analysis: {rms}",

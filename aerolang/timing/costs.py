@@ -39,7 +39,9 @@ DSP_MUL = frozenset(
     "smlalbb smlalbt smlaltb smlaltt smlald smlaldx smlsld smlsldx".split()
 )
 DIV = frozenset("sdiv udiv".split())
-LOAD = frozenset("ldr ldrb ldrh ldrsb ldrsh ldrt ldrbt ldrht ldrsbt ldrsht ldrex ldrexb ldrexh".split())
+LOAD = frozenset(
+    "ldr ldrb ldrh ldrsb ldrsh ldrt ldrbt ldrht ldrsbt ldrsht ldrex ldrexb ldrexh".split()
+)
 STORE = frozenset("str strb strh strt strbt strht strex strexb strexh".split())
 LOAD_MULTIPLE = frozenset("ldm ldmia ldmfd ldmdb ldmea pop".split())
 STORE_MULTIPLE = frozenset("stm stmia stmea stmdb stmfd push".split())
@@ -47,7 +49,9 @@ BRANCH = frozenset("b bl bx blx cbz cbnz".split())
 TABLE_BRANCH = frozenset("tbb tbh".split())
 SYSTEM = frozenset("mrs msr cpsie cpsid dmb dsb isb clrex".split())
 
-VFP_1 = frozenset("vabs vneg vcmp vcmpe vmov vmrs vmsr vadd vsub vmul vnmul vcvt vcvtr vsel vmaxnm vminnm vrinta vrintn vrintp vrintm vrintr vrintx vrintz".split())
+VFP_1 = frozenset(
+    "vabs vneg vcmp vcmpe vmov vmrs vmsr vadd vsub vmul vnmul vcvt vcvtr vsel vmaxnm vminnm vrinta vrintn vrintp vrintm vrintr vrintx vrintz".split()
+)
 VFP_MAC = frozenset("vmla vmls vnmla vnmls vfma vfms vfnma vfnms".split())
 VFP_DIV = frozenset("vdiv vsqrt".split())
 VFP_LOAD = frozenset("vldr".split())
@@ -71,7 +75,9 @@ class CostModel:
                 "full result latency of the previous one, every branch mispredicted (1 + 8 "
                 "cycles), caches off, code and data in TCM (no wait states)",
             ]
-        core = "Cortex-M3 (ARM DDI 0337)" if self.cpu == "cortex-m3" else "Cortex-M4F (ARM DDI 0439)"
+        core = (
+            "Cortex-M3 (ARM DDI 0337)" if self.cpu == "cortex-m3" else "Cortex-M4F (ARM DDI 0439)"
+        )
         return [
             f"{core}: the upper end of every range of the instruction timing tables "
             "(pipeline refill P = 3, divide 12, loads 2 cycles, never pipelined)",
@@ -218,7 +224,18 @@ def _m7(insn: Insn) -> tuple[int, int]:
         return 3 + M7_BRANCH if name == "isb" else 3, 0
     if name.startswith("v"):
         double = _is_double(insn, dtype)
-        if name in ("vmov", "vmrs", "vmsr", "vabs", "vneg", "vcvt", "vcvtr", "vcmp", "vcmpe", "vsel"):
+        if name in (
+            "vmov",
+            "vmrs",
+            "vmsr",
+            "vabs",
+            "vneg",
+            "vcvt",
+            "vcvtr",
+            "vcmp",
+            "vcmpe",
+            "vsel",
+        ):
             return 3 if not double else 4, 0
         if name in ("vadd", "vsub"):
             return (4 if double else 3), 0

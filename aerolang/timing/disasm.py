@@ -15,9 +15,7 @@ import subprocess
 from dataclasses import dataclass
 from pathlib import Path
 
-CONDITIONS = frozenset(
-    "eq ne cs hs cc lo mi pl vs vc hi ls ge lt gt le al".split()
-)
+CONDITIONS = frozenset("eq ne cs hs cc lo mi pl vs vc hi ls ge lt gt le al".split())
 _INVERSE = {
     "eq": "ne", "ne": "eq", "cs": "cc", "hs": "lo", "cc": "cs", "lo": "hs", "mi": "pl",
     "pl": "mi", "vs": "vc", "vc": "vs", "hi": "ls", "ls": "hi", "ge": "lt", "lt": "ge",
@@ -63,7 +61,10 @@ class Insn:
             if "-" in part:
                 lo, hi = part.split("-")
                 prefix = lo.rstrip("0123456789")
-                regs += [f"{prefix}{k}" for k in range(int(lo[len(prefix) :]), int(hi[len(prefix) :]) + 1)]
+                regs += [
+                    f"{prefix}{k}"
+                    for k in range(int(lo[len(prefix) :]), int(hi[len(prefix) :]) + 1)
+                ]
             elif part:
                 regs.append(part)
         return tuple(regs)
@@ -110,7 +111,9 @@ class Image:
 def tool(name: str) -> str:
     found = shutil.which(name)
     if found is None:
-        raise DisasmError(f"{name} not found on PATH; install the cross toolchain with `make toolchain`")
+        raise DisasmError(
+            f"{name} not found on PATH; install the cross toolchain with `make toolchain`"
+        )
     return found
 
 

@@ -81,21 +81,28 @@ def generated_loops(module: nodes.Module, c_text: str) -> dict[int, SourceLoop]:
             loops = list(_walk_loops(body))
             if len(at) != len(loops):
                 for n in at:
-                    found[n] = SourceLoop(None, span, f"a loop of {comp.name}.{what} the analysis cannot match to the IR")
+                    found[n] = SourceLoop(
+                        None,
+                        span,
+                        f"a loop of {comp.name}.{what} that the analysis cannot match to the IR",
+                    )
                 continue
             ranges.enter(body)
             for n, (loop, fors) in zip(at, loops, strict=True):
-                where = f"{'FOR' if isinstance(loop, nodes.For) else 'WHILE'} at line {loop.span.line} ({comp.name}.{what})"
                 if isinstance(loop, nodes.While):
-                    found[n] = SourceLoop(None, loop.span, f"{where}: a WHILE has no bound")
+                    found[n] = SourceLoop(None, loop.span, "a WHILE has no bound")
                     continue
                 ranges.loop_vars = ranges.for_ranges(fors, 0)
                 lo, hi = ranges.of(loop.start), ranges.of(loop.stop)
                 ranges.loop_vars = {}
                 if lo is None or hi is None:
-                    found[n] = SourceLoop(None, loop.span, f"{where}: its bounds are not known at compile time")
+                    found[n] = SourceLoop(
+                        None, loop.span, "the bounds of this FOR are not known at compile time"
+                    )
                 else:
-                    found[n] = SourceLoop(max(0, hi.hi - lo.lo), loop.span, where)
+                    found[n] = SourceLoop(
+                        max(0, hi.hi - lo.lo), loop.span, f"FOR at line {loop.span.line}"
+                    )
     return found
 
 
@@ -119,7 +126,12 @@ class LoopBounds:
         for f, n in info.lines:
             if f == annotations.RUNTIME_FILE and n in self.runtime:
                 r = self.runtime[n]
-                trips.append((r.trip, f"{annotations.RUNTIME_FILE} `{r.text}`: at most {r.trip} iterations ({r.why})"))
+                trips.append(
+                    (
+                        r.trip,
+                        f"{annotations.RUNTIME_FILE} `{r.text}`: at most {r.trip} iterations ({r.why})",
+                    )
+                )
         lib = [
             a
             for a in annotations.LIBRARY_LOOPS
@@ -132,7 +144,10 @@ class LoopBounds:
                 info.header,
             )
         trips += [
-            (a.trip, f"{a.routine} ({a.file}:{a.line}): at most {a.trip} iterations; {a.why} [{annotations.TOOLCHAIN}]")
+            (
+                a.trip,
+                f"{a.routine} ({a.file}:{a.line}): at most {a.trip} iterations; {a.why} [{annotations.TOOLCHAIN}]",
+            )
             for a in lib
         ]
         if not trips:

@@ -54,7 +54,10 @@ def vectors(subject: harness.Subject) -> list[list[object]]:
     """The INPUT values of every call, in the order of subject.inputs."""
     rng = harness.Xorshift32(subject.seed)
     calm = int(RANDOM_VECTORS * harness.CALM_FRACTION)
-    out = [[rng.value(v.type, k >= calm, v.small) for v in subject.inputs] for k in range(RANDOM_VECTORS)]
+    out = [
+        [rng.value(v.type, k >= calm, v.small) for v in subject.inputs]
+        for k in range(RANDOM_VECTORS)
+    ]
 
     def specials(t: nodes.Scalar, small: bool) -> tuple:
         if isinstance(t, Bool):
@@ -70,7 +73,9 @@ def vectors(subject: harness.Subject) -> list[list[object]]:
             out.append(row)
     width = max((len(specials(v.type, v.small)) for v in subject.inputs), default=0)
     for j in range(width):
-        out.append([specials(v.type, v.small)[j % len(specials(v.type, v.small))] for v in subject.inputs])
+        out.append(
+            [specials(v.type, v.small)[j % len(specials(v.type, v.small))] for v in subject.inputs]
+        )
     return out
 
 
@@ -116,8 +121,14 @@ def main_c(module: nodes.Module) -> str:
                 elif isinstance(v.type, Int):
                     body.append(f"        {dst} = {src};")
                 else:
-                    bits, ftype = ("uint32_t", "float32_t") if v.type.bits == 32 else ("uint64_t", "float64_t")
-                    body.append(f"        {{ union {{ {bits} u; {ftype} f; }} pun; pun.u = {src}; {dst} = pun.f; }}")
+                    bits, ftype = (
+                        ("uint32_t", "float32_t")
+                        if v.type.bits == 32
+                        else ("uint64_t", "float64_t")
+                    )
+                    body.append(
+                        f"        {{ union {{ {bits} u; {ftype} f; }} pun; pun.u = {src}; {dst} = pun.f; }}"
+                    )
             body.append(f"        {cs.loops[lp.name]}(&{obj});")
             body.append("    }")
         body.append(f"    {cs.step}(&{obj});  /* linked, so that it is analysed */")
@@ -148,16 +159,22 @@ def return_sites(image: disasm.Image, function: str) -> list[int]:
     ]
 
 
-def measure(elf: Path, image: disasm.Image, function: str, work: Path, timeout_s: float = 120.0) -> Measured:
+def measure(
+    elf: Path, image: disasm.Image, function: str, work: Path, timeout_s: float = 120.0
+) -> Measured:
     rets = return_sites(image, function)
     if not rets:
         raise MeasureError(f"no call of {function} in the measurement main")
-    spec = f"{build_plugin(work)},entry={image.functions[function].addr:#x}" + "".join(f",ret={r:#x}" for r in rets)
+    spec = f"{build_plugin(work)},entry={image.functions[function].addr:#x}" + "".join(
+        f",ret={r:#x}" for r in rets
+    )
     try:
         code, output = cortexm.run_qemu(elf, timeout_s=timeout_s, plugin=spec)
     except cortexm.CortexMError as err:
         raise MeasureError(str(err)) from None
     m = re.search(r"call_count: calls=(\d+) max=(\d+) min=(\d+)", output)
     if code != 0 or m is None:
-        raise MeasureError(f"the measurement run of {function} failed (exit {code}): {output.strip()[-400:]}")
+        raise MeasureError(
+            f"the measurement run of {function} failed (exit {code}): {output.strip()[-400:]}"
+        )
     return Measured(int(m.group(1)), int(m.group(2)), int(m.group(3)))

@@ -75,6 +75,8 @@ class FunctionBound:
     assumptions: frozenset[str]
     callees: frozenset[str]
     loops: int  # machine loops bounded in this function
+    straight: bool = True  # no data-dependent branch: every conditional branch, here and in the
+    # callees, only closes or leaves a counted loop (the class whose bound should be tight)
 
 
 def _ret(insn: Insn) -> bool:
@@ -91,7 +93,9 @@ def _ret(insn: Insn) -> bool:
 
 def _writes_pc(insn: Insn) -> bool:
     ops = insn.operands.replace(" ", "")
-    return ops.startswith("pc,") or "pc" in insn.registers() and not insn.base.startswith(("push", "stm"))
+    return ops.startswith("pc,") or (
+        "pc" in insn.registers() and not insn.base.startswith(("push", "stm"))
+    )
 
 
 class Analysis:
@@ -241,12 +245,20 @@ class Analysis:
             own = [i for b in sorted(body - inner) for i in blocks[b].insns]
             holder = self.image.function_at(header)
             info = LoopInfo(
-                func, holder.name if holder else name, blocks[header].insns[0], frozenset(i.line for i in own if i.line), index, tuple(own)
+                func,
+                holder.name if holder else name,
+                blocks[header].insns[0],
+                frozenset(i.line for i in own if i.line),
+                index,
+                tuple(own),
             )
             bound = self.bounds(info)
             if bound.assumption:
                 assumptions.add(bound.assumption)
-            exiting = any(t not in body for t, _ in blocks[header].succs) or blocks[header].tail is not None
+            exiting = (
+                any(t not in body for t, _ in blocks[header].succs)
+                or blocks[header].tail is not None
+            )
             trips[header] = max(1, max(bound.trip, 0) + (1 if exiting else 0))
 
         def cycle_cost(insn: Insn) -> tuple[int, int]:
@@ -261,11 +273,26 @@ class Analysis:
             fb = calls.get(insn.addr)
             return 1 + (fb.instructions if fb else 0), 0
 
+        straight = all(fb.straight for fb in calls.values()) and all(
+            len(b.succs) < 2
+            or any(
+                b.start in body and any(t not in body or t == h for t, _ in b.succs)
+                for h, body in loops.items()
+            )
+            for b in blocks.values()
+        )
         cycles = _longest(blocks, entry, loops, trips, cycle_cost, name)
         instructions = _longest(blocks, entry, loops, trips, insn_cost, name)
         stack = _stack(blocks, entry, calls, name)
         return FunctionBound(
-            name, cycles, instructions, stack, frozenset(assumptions), frozenset(callees), len(loops)
+            name,
+            cycles,
+            instructions,
+            stack,
+            frozenset(assumptions),
+            frozenset(callees),
+            len(loops),
+            straight,
         )
 
 
@@ -322,7 +349,9 @@ def _natural_loops(blocks: dict[int, Block], entry: int, name: str) -> dict[int,
                     x = todo.pop()
                     if x not in body:
                         body.add(x)
-                        todo.extend(p.start for p in blocks.values() if any(s == x for s, _ in p.succs))
+                        todo.extend(
+                            p.start for p in blocks.values() if any(s == x for s, _ in p.succs)
+                        )
             elif order[t] <= order[b.start]:
                 raise Unbounded(
                     "irreducible control flow (a cycle with two entries)", name, blocks[t].insns[0]
@@ -363,7 +392,9 @@ def _longest(
             return collapsed_succs[x]
         return [(t, taken_extra[x] if taken else 0) for t, taken in blocks[x].succs]
 
-    def dag_longest(nodes: set[int], start: int) -> tuple[dict[int, int], list[tuple[int, int, int]]]:
+    def dag_longest(
+        nodes: set[int], start: int
+    ) -> tuple[dict[int, int], list[tuple[int, int, int]]]:
         """dist to each node from start (node costs included) over the edges within `nodes`,
         and the edges leaving: (from, to, extra)."""
         indeg = {n: 0 for n in nodes}
@@ -408,7 +439,10 @@ def _longest(
                 iteration = max(iteration, dist[src] + extra)
             else:
                 exits[dst] = max(exits.get(dst, 0), dist[src] + extra)
-        tail_exit = max((dist[n] for n in nodes if n in dist and blocks.get(n) and blocks[n].tail is not None), default=0)
+        tail_exit = max(
+            (dist[n] for n in nodes if n in dist and blocks.get(n) and blocks[n].tail is not None),
+            default=0,
+        )
         if not exits and not tail_exit:
             raise Unbounded("a loop that never exits", name, blocks[header].insns[0])
         worst_exit = max([*exits.values(), tail_exit])
@@ -419,7 +453,9 @@ def _longest(
                 owner[b] = header
     top = {rep(b) for b in blocks}
     dist, leaving = dag_longest(top, entry)
-    ends = [dist[n] for n in top if n in dist and (blocks[n].tail is not None or n in collapsed_succs)]
+    ends = [
+        dist[n] for n in top if n in dist and (blocks[n].tail is not None or n in collapsed_succs)
+    ]
     ends += [dist[src] + extra for src, dst, extra in leaving if src in dist and dst == EXIT]
     if not ends:
         raise Unbounded("the function never returns", name, blocks[entry].insns[0])
@@ -444,7 +480,11 @@ def _sp_delta(insn: Insn, name: str) -> int:
     if b in ("sub", "subw", "subs") and ops.startswith("sp,"):
         m = _SP_IMM.match(ops)
         if m is None:
-            raise Unbounded(f"stack pointer moved by a run-time amount `{insn.mnemonic} {insn.operands}`", name, insn)
+            raise Unbounded(
+                f"stack pointer moved by a run-time amount `{insn.mnemonic} {insn.operands}`",
+                name,
+                insn,
+            )
         return int(m.group(1))
     if b in ("add", "addw", "adds") and ops.startswith("sp,"):
         m = _SP_IMM.match(ops)
@@ -468,7 +508,11 @@ def _stack(blocks: dict[int, Block], entry: int, calls: dict[int, FunctionBound]
         start = todo.pop()
         visits += 1
         if visits > 64 * len(blocks) + 64:
-            raise Unbounded("the stack pointer does not return to its depth around a loop", name, blocks[start].insns[0])
+            raise Unbounded(
+                "the stack pointer does not return to its depth around a loop",
+                name,
+                blocks[start].insns[0],
+            )
         depth = depth_in[start]
         for insn in blocks[start].insns:
             depth += _sp_delta(insn, name)

@@ -45,7 +45,9 @@ def gantt(figs: list[analyze.ComponentFigures], timing: analyze.ModuleTiming, ou
         top.set_yticks(range(len(names)), names)
         top.set_xlim(0, len(ticks))
         top.set_ylim(len(names) - 0.5, -0.5)
-        top.set_xlabel(f"base ticks of {analyze_fmt(base)} (each loop drawn to scale within its tick)")
+        top.set_xlabel(
+            f"base ticks of {analyze_fmt(base)} (each loop drawn to scale within its tick)"
+        )
         top.set_title(
             f"{c.name} on {timing.cpu} at {float(clock) / 1e6:g} MHz: hyperperiod {f.hyperperiod} tick(s)"
             + (f", first {MAX_TICKS} shown" if f.hyperperiod > MAX_TICKS else "")
