@@ -19,11 +19,12 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
 
-from aerolang.backends.c import cortexm, emit
+from aerolang.backends.c import emit
 from aerolang.backends.c import symbols as c_symbols
 from aerolang.ir import nodes
 from aerolang.source import Span
 from aerolang.timing import annotations, costs, disasm, loops, paths, schedule
+from aerolang.toolchain import cortexm
 
 CPUS = {"cortex-m3": "cortex-m3", "cortex-m4f": "cortex-m4", "cortex-m7": "cortex-m7"}
 OPT = "-O2"

@@ -20,11 +20,11 @@ import subprocess
 from dataclasses import dataclass
 from pathlib import Path
 
-from aerolang.backends.c import cortexm, harness
 from aerolang.backends.c import symbols as c_symbols
 from aerolang.ir import nodes
 from aerolang.ir.types import Bool, Float, Int
 from aerolang.timing import disasm
+from aerolang.toolchain import cortexm, harness
 
 PLUGIN_SOURCE = Path(__file__).resolve().parent / "qemu_call_count.c"
 RANDOM_VECTORS = 48

@@ -5,7 +5,7 @@
  * which leaves out the callees).
  *
  * Debian's qemu-system-arm 7.2 ships no qemu-plugin.h, so the few API-v1 declarations used are
- * repeated here, as in backends/c/arm/qemu_insn_count.c.
+ * repeated here, as in aerolang/toolchain/arm/qemu_insn_count.c.
  * Use:   qemu-system-arm ... -plugin ./libqemu_call_count.so,entry=0x...,ret=0x...[,ret=0x...] -d plugin
  * Prints "call_count: calls=N max=M min=K" on stderr at exit. Instructions, not cycles.
  */

@@ -202,9 +202,8 @@ def test_not_c_is_reported(capsys):
     ],
 )
 def test_bad_command_line_is_exit_2(capsys, argv, message):
-    with pytest.raises(SystemExit) as stop:
-        main(["analyze", str(ROOT / "examples" / "pitch.aero"), *argv])
-    assert stop.value.code == 2
+    code = main(["analyze", str(ROOT / "examples" / "pitch.aero"), *argv])
+    assert code == 2
     assert message in capsys.readouterr().err
 
 
