@@ -7,7 +7,7 @@ the M3 5 or 7, a load 2 (never the pipelined 1). Flash wait states are added to 
 instruction fetch and every data transfer, with no credit for a prefetch buffer or flash
 accelerator (ART, flash cache).
 
-Cortex-M7: ARM publishes no cycle table, so the model is the conservative one of section 12:
+Cortex-M7: ARM publishes no cycle table, so the model is the conservative one of docs/language.md (timing):
 single issue, each instruction waits for the full result latency of the one before (no
 overlap), every branch mispredicted, caches off, code and data in TCM (no wait states). The
 latencies are the upper ones of ARM's own scheduling model of the core for LLVM
