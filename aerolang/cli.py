@@ -18,6 +18,8 @@ EXAMPLES = """examples:
   aerolangc examples/pitch.aero --emit interface   print the interface (JSON, docs/interface.md)
   aerolangc examples/pitch.aero --target py -o build/py
   aerolangc examples/pitch.aero --target c -o build/c
+  aerolangc examples/pitch.aero --target fmu -o build/fmu   FMI 3.0 co-simulation FMUs
+  aerolangc b2b examples/pitch.aero --targets interp,py,c,m4f   back-to-back, bit for bit
   aerolangc check prog.aero --diagnostics json
   aerolangc analyze examples/pitch.aero --cpu cortex-m4f --clock 168MHz   timing (docs/timing.md)
 """
@@ -36,7 +38,11 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument(
         "-v", "--verbose", action="store_true", help="say what was checked when there is no error"
     )
-    p.add_argument("--target", choices=("py", "c"), help="generate Python or C")
+    p.add_argument(
+        "--target",
+        choices=("py", "c", "fmu"),
+        help="generate Python, C, or FMI 3.0 co-simulation FMUs (one per component with LOOPs)",
+    )
     p.add_argument("-o", "--output", metavar="DIR", help="directory for the generated files")
     p.add_argument(
         "--emit",
@@ -74,6 +80,10 @@ def main(argv: list[str] | None = None) -> int:
         from aerolang.timing.cli import main as analyze_main
 
         return _guarded(analyze_main, argv[1:])
+    if argv[:1] == ["b2b"]:
+        from aerolang.b2b import main as back_to_back
+
+        return _guarded(back_to_back, argv[1:])
     check_only = bool(argv) and argv[0] == "check"
     if check_only:
         argv = argv[1:]
@@ -125,7 +135,8 @@ def _guarded(fn, argv: list[str]) -> int:
 
 def _run(args, data: bytes, check_only: bool) -> int:
     target = None if check_only else args.target
-    result = compile_source(data, args.file, target)
+    # an FMU is built from the C backend's output: C's restrictions apply
+    result = compile_source(data, args.file, "c" if target == "fmu" else target)
     _print_diagnostics(result, args.diagnostics)
     if not result.ok:
         return 1
@@ -147,12 +158,16 @@ def _run(args, data: bytes, check_only: bool) -> int:
         sys.stdout.write(_interface_json(result.module, args.target, args.exact))
         return 0
     from aerolang.backends import generate
+    from aerolang.backends.fmu.emit import FmuError
 
     try:
         written = generate(result.module, args.target, Path(args.output), exact=args.exact)
     except OSError as err:
         print(f"aerolangc: cannot write to {args.output}: {err.strerror or err}", file=sys.stderr)
         return 2
+    except FmuError as err:
+        print(f"aerolangc: error: {err}", file=sys.stderr)
+        return 1
     for path in written:
         print(f"wrote {path}", file=sys.stderr)
     return 0

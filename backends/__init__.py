@@ -16,7 +16,8 @@ def check(module: nodes.Module, target: str, diags: Diagnostics) -> None:
 
 
 def generate(module: nodes.Module, target: str, out_dir: Path, exact: bool = False) -> list[Path]:
-    """Write the generated files for `target` ("py" or "c") into out_dir; return their paths."""
+    """Write the generated files for `target` ("py", "c" or "fmu") into out_dir; return their
+    paths."""
     out_dir.mkdir(parents=True, exist_ok=True)
     if target == "py":
         from aerolang.backends.python.emit import emit_module
@@ -24,6 +25,10 @@ def generate(module: nodes.Module, target: str, out_dir: Path, exact: bool = Fal
         return emit_module(module, out_dir, exact=exact)
     if target == "c":
         from aerolang.backends.c.emit import emit_module
+
+        return emit_module(module, out_dir)
+    if target == "fmu":
+        from aerolang.backends.fmu.emit import emit_module
 
         return emit_module(module, out_dir)
     raise ValueError(f"unknown target {target!r}")

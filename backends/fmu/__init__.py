@@ -1,0 +1,1 @@
+"""FMI 3.0 co-simulation export (`--target fmu`), built on the C backend's public output."""
