@@ -55,7 +55,10 @@ def document(
         "source": _file_name(module.source_path),
         "target": target,
         "embedded": module.embedded,
-        "components": [_component(c, spell, access) for c in module.components],
+        "components": [
+            _component(c, spell, access, {k.name: k.value for k in module.consts})
+            for c in module.components
+        ],
         "instances": [_instance(module, i) for i in module.instances],
     }
     return doc
@@ -82,8 +85,12 @@ def _file_name(path: str) -> str:
 
 
 def _component(
-    comp: nodes.Component, spell: Speller | None, access: Callable[[nodes.Component], Json] | None
+    comp: nodes.Component,
+    spell: Speller | None,
+    access: Callable[[nodes.Component], Json] | None,
+    consts: dict[str, nodes.Const],
 ) -> Json:
+    bounds = clause_bounds(comp, consts)
     entry: Json = {
         "name": comp.name,
         "embedded": comp.embedded,
@@ -92,7 +99,7 @@ def _component(
             {"name": loop.name, "period": _seconds(loop.period_seconds), "every": loop.every}
             for loop in comp.loops
         ],
-        "signals": [_signal(comp, f, spell) for f in comp.fields],
+        "signals": [_signal(comp, f, spell, bounds.get(f.name)) for f in comp.fields],
         "instances": [{"name": i.name, "component": i.component} for i in comp.instances],
     }
     if access is not None:
@@ -104,7 +111,9 @@ def _seconds(value: Fraction) -> Json:
     return {"seconds": _fraction(value), "value": float(value)}
 
 
-def _signal(comp: nodes.Component, f: nodes.Field, spell: Speller | None) -> Json:
+def _signal(
+    comp: nodes.Component, f: nodes.Field, spell: Speller | None, bounds: Json | None
+) -> Json:
     element = f.type.element if isinstance(f.type, (Pool, List)) else f.type
     entry: Json = {
         "name": f.name,
@@ -117,12 +126,99 @@ def _signal(comp: nodes.Component, f: nodes.Field, spell: Speller | None) -> Jso
         if isinstance(element, Float)
         else (unit_record(Unit(), "1") if isinstance(element, Int) else None),
         "initial": _initial(f, element),
-        "bounds": None,
+        "bounds": bounds,
         "line": f.span.line,
     }
     if spell is not None:
         entry["symbol"] = spell(comp, f)
     return entry
+
+
+# --- bounds from simple contract clauses ------------------------------------------------------
+# Which clauses bound which kinds of field: a REQUIRE is the environment's promise about INPUTs
+# and PARAMs; an ENSURE or INVARIANT the component's about what it holds after a step.
+_BOUNDING = {
+    "REQUIRE": ("INPUT", "PARAM"),
+    "ENSURE": ("OUTPUT", "STATE"),
+    "INVARIANT": ("OUTPUT", "STATE", "PARAM"),
+}
+_FLIPPED = {"lt": "gt", "le": "ge", "gt": "lt", "ge": "le", "eq": "eq"}
+
+
+def clause_bounds(comp: nodes.Component, consts: dict[str, nodes.Const]) -> dict[str, Json]:
+    """{field: {"min": bound, "max": bound}} from the comparisons of a scalar field with a
+    constant (`x <= 30[kt]`, `0.0 < G`, `n == 3`) that a clause states alone or joined by AND;
+    the tightest bound wins. Any other clause (OR, NOT, OLD, a FOR range, a function) gives none:
+    it still holds, `aerolangc verify` proves it, but it is not a simple bound."""
+    fields = {f.name: f for f in comp.fields}
+    found: dict[str, dict[str, Json | None]] = {}
+    for clause in getattr(comp, "clauses", ()):
+        if clause.kind not in _BOUNDING or clause.range is not None:
+            continue
+        label = f"{clause.kind} at line {clause.span.line}"
+        for name, op, value in _comparisons(clause.block, clause.condition, consts):
+            f = fields.get(name)
+            if (
+                f is None
+                or f.kind not in _BOUNDING[clause.kind]
+                or isinstance(f.type, (Pool, List))
+            ):
+                continue
+            if not isinstance(f.type, (Float, Int)):
+                continue
+            number = _value(value, f.type)
+            entry = found.setdefault(name, {"min": None, "max": None})
+            if op in ("ge", "gt", "eq"):
+                entry["min"] = _tighter(entry["min"], number, op != "gt", label, lower=True)
+            if op in ("le", "lt", "eq"):
+                entry["max"] = _tighter(entry["max"], number, op != "lt", label, lower=False)
+    return found
+
+
+def _comparisons(block: nodes.Block, condition, consts) -> list[tuple[str, str, Any]]:
+    """(field, op, constant) with the field on the left, for a condition that is a comparison or
+    an AND of them; [] when any part is something else."""
+    made = {i.dest.id: i for i in block.body if isinstance(getattr(i, "dest", None), nodes.Temp)}
+    if not isinstance(condition, nodes.Temp) or condition.id not in made:
+        return []
+    instr = made[condition.id]
+    if isinstance(instr, nodes.Logical) and instr.op == "and":
+        left = _comparisons(block, instr.left, consts)
+        right = _comparisons(instr.right_block, instr.right, consts)
+        return left + right if left and right else []
+    if not isinstance(instr, nodes.BinOp) or instr.op not in _FLIPPED:
+        return []
+    a, b = instr.left, instr.right
+    if _is_own_field(a) and _constant(b, consts) is not None:
+        return [(a.name, instr.op, _constant(b, consts))]
+    if _is_own_field(b) and _constant(a, consts) is not None:
+        return [(b.name, _FLIPPED[instr.op], _constant(a, consts))]
+    return []
+
+
+def _is_own_field(op) -> bool:
+    return isinstance(op, nodes.FieldRef) and op.path == ()
+
+
+def _constant(op, consts: dict[str, nodes.Const]):
+    if isinstance(op, nodes.Const) and not isinstance(op.value, bool):
+        return op.value
+    if isinstance(op, nodes.ConstRef) and op.name in consts:
+        return consts[op.name].value
+    return None
+
+
+def _tighter(
+    old: Json | None, value: Any, inclusive: bool, clause: str, lower: bool
+) -> Json | None:
+    if isinstance(value, str):  # a non-finite constant bounds nothing useful
+        return old
+    new = {"value": value, "inclusive": inclusive, "clause": clause}
+    if old is None:
+        return new
+    if value == old["value"]:
+        return old if not old["inclusive"] or inclusive else new
+    return new if (value > old["value"]) == lower else old
 
 
 def _precision(t: Type) -> str:

@@ -236,11 +236,35 @@ def _variable(v: dict) -> ET.Element:
     if s["precision"] in ("F32", "F64") and unit is not None and unit["written"] != "1":
         attributes["unit"] = unit_name(unit)
     start = _number(s["initial"], s["precision"])
+    attributes.update(_limits(s))
     attributes["start"] = " ".join([start] * v["count"])
     element = ET.Element(ELEMENT[s["precision"]], attributes)
     if v["count"] > 1 or s["container"] is not None:
         ET.SubElement(element, "Dimension", {"start": str(v["count"])})
     return element
+
+
+def _limits(s: dict) -> dict[str, str]:
+    """FMI min/max from the interface's bounds (simple REQUIRE/ENSURE/INVARIANT clauses). FMI's
+    are inclusive, so an exclusive bound (`x > 0`) is given as the looser inclusive one; both are
+    left out when the start value lies outside them (an INPUT starts at 0 whatever its REQUIRE
+    says), which FMI does not allow."""
+    bounds = s["bounds"]
+    if not bounds or s["precision"] == "BOOL":
+        return {}
+    low, high = bounds["min"], bounds["max"]
+    start = s["initial"]
+    numeric = isinstance(start, (int, float)) and not isinstance(start, bool)
+    below = numeric and low is not None and start < low["value"]
+    above = numeric and high is not None and start > high["value"]
+    if below or above:
+        return {}
+    limits: dict[str, str] = {}
+    if low is not None:
+        limits["min"] = _number(low["value"], s["precision"])
+    if high is not None:
+        limits["max"] = _number(high["value"], s["precision"])
+    return limits
 
 
 def doc_line(s: dict) -> str:

@@ -40,6 +40,8 @@ COMPONENT Mixer
   OUTPUT on: BOOL = FALSE
   STATE history: POOL<F32@mm, 3> = 2[mm]
   STATE k: I32 = 0
+  REQUIRE count_in >= -100 AND count_in <= 100
+  REQUIRE airspeed > 1[kt]
   LOOP fast PERIOD 20[ms]
     y = y + F32(GAIN * (PERIOD TO s)) * (airspeed - y)
     total = total + count_in
@@ -115,6 +117,8 @@ def test_units_variables_and_the_communication_step(fmus):
     assert (v["y"].causality, v["y"].initial, v["y"].start) == ("output", "exact", "1.5")
     assert (v["history"].causality, v["history"].dimensions[0].start) == ("local", 3)
     assert v["time"].causality == "independent"
+    assert (v["count_in"].min, v["count_in"].max) == ("-100", "100")  # REQUIRE bounds
+    assert v["airspeed"].min is None  # REQUIRE airspeed > 1[kt], but it starts at 0
     assert (
         md.coSimulation.fixedInternalStepSize == "0.02" and md.defaultExperiment.stepSize == "0.02"
     )

@@ -171,3 +171,42 @@ def test_cli_emit_interface(tmp_path):
         run[:3] + [str(bad), "--emit", "interface"], capture_output=True, text=True
     )
     assert failed.returncode == 1 and "E0107" in failed.stderr and failed.stdout == ""
+
+
+CONTRACTS = b"""MODULE c
+CONST VMAX: F32@kt = 250[kt]
+COMPONENT W
+  PARAM G: F32 = 0.5
+  INPUT v: F32@kt
+  INPUT n: I32
+  INPUT w: F32
+  OUTPUT y: F32@m = 0
+  REQUIRE v >= 0[kt] AND v < VMAX
+  REQUIRE v > 0[kt]
+  REQUIRE 0.1 < G AND G <= 1.0
+  REQUIRE n == 3
+  REQUIRE w > 1.0 OR w < -1.0
+  ENSURE y <= 2[m] AND y > -2[m]
+  ENSURE y <= 3[m]
+  ENSURE y >= OLD(y) - 1[m]
+  LOOP l PERIOD 10[ms]
+    y = clamp(y, -1[m], 1[m])
+  END
+END
+"""
+
+
+def test_simple_contract_clauses_give_bounds():
+    doc = interface.document(_module(CONTRACTS))
+    jsonschema.validate(doc, SCHEMA)
+    b = {s["name"]: s["bounds"] for s in doc["components"][0]["signals"]}
+    assert b["v"] == {
+        "min": {"value": 0.0, "inclusive": False, "clause": "REQUIRE at line 10"},
+        "max": {"value": 250.0, "inclusive": False, "clause": "REQUIRE at line 9"},
+    }
+    assert b["G"]["min"]["value"] == float(__import__("numpy").float32(0.1))
+    assert (b["G"]["min"]["inclusive"], b["G"]["max"]["inclusive"]) == (False, True)
+    assert b["n"]["min"]["value"] == b["n"]["max"]["value"] == 3
+    assert b["w"] is None  # an OR is not a simple bound
+    assert b["y"]["max"] == {"value": 2.0, "inclusive": True, "clause": "ENSURE at line 14"}
+    assert b["y"]["min"]["value"] == -2.0
