@@ -207,9 +207,10 @@ def compile_controller(path: Path, component: str | None, backend: str) -> Contr
 
 
 def param_value(build: ControllerBuild, name: str, text: str) -> float | int | bool:
-    """A swept PARAM value in the PARAM's declared unit (exact scale conversion)."""
-    from aerolang.ir.unit_table import builtin_unit
-    from aerolang.ir.units import Unit
+    """A swept PARAM value in the PARAM's declared unit: the unit read with the compiler's unit
+    grammar and table (the one unit system, docs/interface.md), the decimal as written times the
+    exact factor, rounded once."""
+    from aerolang.ir import interface
 
     param = next((p for p in build.params if p.name == name), None)
     if param is None:
@@ -225,38 +226,19 @@ def param_value(build: ControllerBuild, name: str, text: str) -> float | int | b
         if unit_text or number.denominator != 1:
             raise SweepError(f"--param controller.{name}={text}: {name} is {param.written}")
         return int(number)
-    given = Unit() if not unit_text else _read_unit(unit_text, name, text, builtin_unit)
+    try:
+        given = interface.read_unit(unit_text or "1")
+    except interface.UnitTextError as error:
+        raise SweepError(f"--param controller.{name}={text}: {error}") from None
     if not given.same_dimension(param.unit):
         raise SweepError(
             f"--param controller.{name}={text}: {unit_text or '1'} is not a unit of "
             f"{param.written.partition('@')[2] or '1'} ({name} is declared {param.written})"
         )
-    factor = (given.scale / param.unit.scale).value()
-    return float(number) * factor
-
-
-def _read_unit(unit_text: str, name: str, text: str, builtin_unit: Callable) -> Any:
-    """A product/quotient of built-in atoms with integer exponents (`m/s`, `kg*m^2`, `1/s`)."""
-    from aerolang.ir.units import Unit
-
-    unit, sign = Unit(), 1
-    for token in re.findall(r"[^\s*/]+|/", unit_text):
-        if token == "/":
-            sign = -1
-            continue
-        atom, _, power = token.partition("^")
-        try:
-            exponent = int(power.strip("()")) if power else 1
-        except ValueError:
-            raise SweepError(
-                f"--param controller.{name}={text}: bad exponent in {token!r}"
-            ) from None
-        found = Unit() if atom == "1" else builtin_unit(atom)
-        if not isinstance(found, Unit):
-            raise SweepError(f"--param controller.{name}={text}: {found.message}")
-        unit = unit * found ** (sign * exponent)
-        sign = 1
-    return unit
+    convert = interface.Conversion.between(
+        interface.unit_record(given, unit_text or "1"), interface.unit_record(param.unit, "")
+    )
+    return convert.exact(number)
 
 
 _BUILT: dict[str, Any] = {}  # per worker process: the controller class of each build

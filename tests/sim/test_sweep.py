@@ -71,9 +71,13 @@ def test_scenario_values_keep_their_units(base):
 
 
 def test_controller_params_convert_exactly_to_the_declared_unit(build):
-    assert param_value(build, "span_loop.KI", "0.6m/s") == pytest.approx(0.6)
-    assert param_value(build, "span_loop.KI", "600 mm/s") == pytest.approx(0.6)
-    assert param_value(build, "span_loop.KI", "36 m/min") == pytest.approx(0.6)
+    # the decimal as written times the exact factor, rounded once: exactly the nearest binary64
+    assert param_value(build, "span_loop.KI", "0.6m/s") == 0.6
+    assert param_value(build, "span_loop.KI", "600 mm/s") == 0.6
+    assert param_value(build, "span_loop.KI", "36 m/min") == 0.6
+    assert param_value(build, "span_loop.KI", "1 kt") == 1852 / 3600
+    with pytest.raises(SweepError, match=r"unknown unit 'kts' \(did you mean 'kt'\?\)"):
+        param_value(build, "span_loop.KI", "1 kts")
     with pytest.raises(
         SweepError, match=r"s is not a unit of m/s \(span_loop.KI is declared F32@m/s\)"
     ):
