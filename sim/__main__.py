@@ -5,6 +5,7 @@
     aerolang-sim scenarios/morphing.toml --controller my_package.ctrl:Controller
     aerolang-sim scenarios/morphing.toml --controller examples/morphing_wing.aero --backend c
     aerolang-sim sweep scenarios/morphing.toml --param flight.mass=1.2kg,1.3kg -o out/sweep
+    aerolang-sim jsbsim scenarios/jsbsim/c172_climb_turn.toml --controller examples/c172_autopilot.aero
 
 A controller given as FILE.aero[:Component] is compiled and flown directly (--backend py, py-exact,
 or c: the C build loaded through cffi); every controller is bound by name and unit through its
@@ -231,6 +232,10 @@ def main(argv: list[str] | None = None) -> int:
         from aerolang.sim.sweep import main as sweep
 
         return sweep(argv[1:])
+    if argv[:1] == ["jsbsim"]:
+        from aerolang.sim.sixdof import main as jsbsim
+
+        return jsbsim(argv[1:])
     parser = argparse.ArgumentParser(prog="aerolang-sim", description=__doc__.split("\n\n")[0])
     parser.add_argument(
         "scenarios", nargs="*", type=Path, help="scenario TOML files (default: built-in defaults)"
