@@ -64,6 +64,7 @@ class Extension:
 
 def build_cached(ext: Extension, cache: Path) -> ModuleType:
     """The extension's module (its `ffi` and `lib`), built into cache/<digest>/ unless it is there."""
+    cache = cache.resolve()  # cffi compiles from inside the build directory: no relative paths
     digest = ext.digest()
     name = f"{ext.stem}_{digest}"
     if name in sys.modules:

@@ -82,6 +82,13 @@ def test_cache_reuses_the_build(cffi_cache):
     assert again.lib is not None
 
 
+def test_a_relative_cache_directory(tmp_path, monkeypatch):
+    """cffi compiles from inside the build directory; a relative cache path once broke the build."""
+    monkeypatch.chdir(tmp_path)
+    loaded = loader.load(PITCH, "-O0", "relative-cache")
+    assert loaded.PitchPI is not None and (tmp_path / "relative-cache").is_dir()
+
+
 def test_bad_program_and_bad_options(tmp_path, cffi_cache):
     bad = tmp_path / "bad.aero"
     bad.write_text("MODULE bad\nCOMPONENT C\n  STATE log: LIST<F32>\nEND\n")
