@@ -24,11 +24,11 @@ def generate(module: nodes.Module, target: str, out_dir: Path, exact: bool = Fal
 
         return emit_module(module, out_dir, exact=exact)
     if target == "c":
-        from aerolang.backends.c.emit import emit_module
+        from aerolang.backends.c.emit import emit_module as emit_c
 
-        return emit_module(module, out_dir)
+        return emit_c(module, out_dir)
     if target == "fmu":
-        from aerolang.backends.fmu.emit import emit_module
+        from aerolang.backends.fmu.emit import emit_module as emit_fmu
 
-        return emit_module(module, out_dir)
+        return emit_fmu(module, out_dir)
     raise ValueError(f"unknown target {target!r}")

@@ -13,6 +13,7 @@ it, so no expression depends on the order of evaluation (rule 13.2).
 import re
 from collections import Counter
 from dataclasses import dataclass
+from typing import TypeGuard
 
 from aerolang.backends.c import fold
 from aerolang.backends.c.literals import (
@@ -27,7 +28,7 @@ from aerolang.backends.c.operands import operands
 from aerolang.backends.c.symbols import ComponentSymbols, ModuleSymbols
 from aerolang.ir import nodes
 from aerolang.ir.semantics import i32_from_float, wrap_i32
-from aerolang.ir.types import Bool, Float, Int
+from aerolang.ir.types import Bool, Float, Int, Pool
 from aerolang.ir.walk import instructions, loop_breaks
 
 INDENT = "    "
@@ -99,9 +100,9 @@ class BodyWriter:
 
         self.next_fresh = 1 + max(
             (
-                i.dest.id
+                dest.id
                 for i in instructions(body)
-                if isinstance(getattr(i, "dest", None), nodes.Temp)
+                if isinstance(dest := getattr(i, "dest", None), nodes.Temp)
             ),
             default=0,
         )
@@ -190,6 +191,7 @@ class BodyWriter:
             self.line(f"const {c_type(dest.type)} t{dest.id} = {expr.text};")
 
     def index(self, pool: nodes.Variable, index: nodes.Operand, line: int) -> str:
+        assert isinstance(pool.type, Pool)
         size = pool.type.size
         i = self.val(index)
         base = self.field(pool) if isinstance(pool, nodes.FieldRef) else self.locals_map[pool.name]
@@ -264,6 +266,7 @@ class BodyWriter:
             if tail_call and k == len(body) - 1 and self.single_use_call(instr):
                 call = self.proc_call(instr)
                 self.flush()  # everything before the call is evaluated before it
+                assert instr.dest is not None  # a single use of its result
                 self.pending[instr.dest.id] = (instr.dest, Expr(call, False))
             else:
                 self.instr(instr)
@@ -303,7 +306,7 @@ class BodyWriter:
             lines.insert(line + 1, f"{indent}(void){name};")
         return lines
 
-    def single_use_call(self, i: nodes.Instr) -> bool:
+    def single_use_call(self, i: nodes.Instr) -> TypeGuard[nodes.ProcCall]:
         return isinstance(i, nodes.ProcCall) and i.dest is not None and self.uses[i.dest.id] == 1
 
     def call_into(self, call: nodes.Instr, use: nodes.Instr) -> bool:
@@ -314,6 +317,7 @@ class BodyWriter:
             and use.value == call.dest
         ):
             return False
+        assert call.dest is not None  # a single use of its result
         self.pending[call.dest.id] = (call.dest, Expr(self.proc_call(call), False))
         self.instr(use)
         return True
@@ -333,12 +337,12 @@ class BodyWriter:
             case nodes.UnOp(dest=d, op="not", operand=a):
                 self.define(d, Expr(f"!{self.val(a).nested()}", True))
             case nodes.UnOp(dest=d, op="neg", operand=a) if (
-                isinstance(d.type, Int) and self.constant(a) is not None
+                isinstance(d.type, Int) and (constant := self.constant(a)) is not None
             ):
-                value = wrap_i32(-self.constant(a))
+                negated = wrap_i32(-constant)
                 self.val(a)  # consumed
-                self.const_temps[d.id] = value
-                self.define(d, Expr(int_literal(value), False))
+                self.const_temps[d.id] = negated
+                self.define(d, Expr(int_literal(negated), False))
             case nodes.UnOp(dest=d, op="neg", operand=a):
                 if isinstance(d.type, Int):
                     self.define(d, Expr(f"aero_neg_i32({self.val(a).text})", False))
@@ -349,6 +353,7 @@ class BodyWriter:
                 if f.is_one:
                     self.define(d, x)
                 else:
+                    assert isinstance(a.type, Float)  # a unit conversion scales a float
                     factor = float_literal(f.rounded(a.type.bits), a.type.bits)
                     self.define(d, Expr(f"{x.nested()} * {factor}", True))
             case nodes.Cast(dest=d, operand=a):
@@ -357,6 +362,7 @@ class BodyWriter:
                 self.define(i.dest, self.call(i))
             case nodes.Load(dest=d, pool=p, index=x, span=span):
                 access = self.index(p, x, span.line)
+                assert isinstance(p.type, Pool)
                 if self.needs_check(x, p.type.size):
                     # records a fault: never reordered against another access
                     self.flush()
@@ -390,11 +396,11 @@ class BodyWriter:
                 else:
                     self.line(f"const {c_type(d.type)} t{d.id} = {call};")
             case nodes.Return(value=v):
-                value = self.val(v).text if v is not None else None
+                returned = self.val(v).text if v is not None else None
                 self.flush()
                 if i is not self.final_return:
                     self.line(f"/* cppcheck-suppress misra-c2012-15.5 ; {EARLY_RETURN} */")
-                self.line(f"return {value};" if value is not None else "return;")
+                self.line(f"return {returned};" if returned is not None else "return;")
             case nodes.Logical():
                 self.logical(i)
             case nodes.If():
@@ -444,17 +450,21 @@ class BodyWriter:
         """An explicit cast; a constant operand is converted here, exactly as C would at run
         time (round to nearest; I32() truncates and saturates)."""
         source, target = operand.type, dest.type
+        assert isinstance(source, (Int, Float)) and isinstance(target, (Int, Float))
         value = self.constant_value(operand)
         if value is not None:
             self.val(operand)  # consumed
             exact = value if isinstance(source, Int) else rounded(value, source.bits)
             if isinstance(target, Int):
-                self.const_temps[dest.id] = i32_from_float(exact)
-                return Expr(int_literal(self.const_temps[dest.id]), False)
-            self.const_temps[dest.id] = rounded(exact, target.bits)
-            return Expr(float_literal(self.const_temps[dest.id], target.bits), False)
+                as_int = i32_from_float(exact)
+                self.const_temps[dest.id] = as_int
+                return Expr(int_literal(as_int), False)
+            as_float = rounded(exact, target.bits)
+            self.const_temps[dest.id] = as_float
+            return Expr(float_literal(as_float, target.bits), False)
         x = self.simple(operand)
         if isinstance(target, Int):
+            assert isinstance(source, Float)  # I32() of an I32 is no cast
             return Expr(f"aero_i32_from_f{source.bits}({x.text})", False)
         return Expr(f"({c_type(target)}){x.text}", False)
 
@@ -462,7 +472,7 @@ class BodyWriter:
         args = [self.val(a).text for a in i.args]
         t = i.args[0].type
         if i.func in TRANSCENDENTAL:
-            name = f"aero_{i.func}" + ("f" if t.bits == 32 else "")
+            name = f"aero_{i.func}" + ("f" if isinstance(t, Float) and t.bits == 32 else "")
         elif i.func in IEEE_FUNCTIONS and isinstance(t, Float):
             name = IEEE_FUNCTIONS[i.func] + ("f" if t.bits == 32 else "")
         elif i.func == "abs":
@@ -518,10 +528,10 @@ class BodyWriter:
         self.nested(first.body)
         chained = False
         while rest:
-            condition = self.pure(rest[0].condition_block, rest[0].condition, tail_call=True)
-            if condition is None:
+            pure = self.pure(rest[0].condition_block, rest[0].condition, tail_call=True)
+            if pure is None:
                 break
-            self.line(f"}} else if ({condition.text}) {{")
+            self.line(f"}} else if ({pure.text}) {{")
             self.nested(rest.pop(0).body)
             chained = True
         if rest:  # the next condition needs statements: they run only when it is reached
@@ -556,9 +566,9 @@ class BodyWriter:
         var = self.locals_map[i.var.name]
         self.several_breaks(loop_breaks(i.body))
         self.line(f"for (int32_t {var} = {start.text}; {var} < {stop.text}; {var}++) {{")
-        bounds = [self.constant(x) for x in (i.start, i.stop)]
-        if None not in bounds:
-            self.for_ranges[i.var.name] = tuple(bounds)
+        lo, hi = self.constant(i.start), self.constant(i.stop)
+        if lo is not None and hi is not None:
+            self.for_ranges[i.var.name] = (lo, hi)
         self.nested(i.body)
         self.for_ranges.pop(i.var.name, None)
         self.line("}")

@@ -27,7 +27,8 @@ def evaluate(instr: nodes.Instr, values: list[Value]) -> Value | None:
         case nodes.UnOp(op="not"):
             return not values[0]
         case nodes.UnOp(op="neg", dest=dest):
-            return wrap_i32(-values[0]) if isinstance(dest.type, Int) else -values[0]
+            x = values[0]
+            return wrap_i32(-x) if isinstance(dest.type, Int) and isinstance(x, int) else -x
         case nodes.Call(func=func, dest=dest, args=args):
             return _call(func, args[0].type, dest.type, values)
     return None
@@ -68,7 +69,7 @@ def _call(func: str, t, result_type, values: list[Value]) -> Value | None:
     if func == "sqrt" and isinstance(t, Float):
         return math.nan if x < 0 else _round(math.sqrt(x), result_type) if x == x else x
     if func == "abs":
-        return wrap_i32(abs(x)) if isinstance(t, Int) else math.fabs(x)
+        return wrap_i32(abs(x)) if isinstance(t, Int) and isinstance(x, int) else math.fabs(x)
     if func == "floor" and isinstance(t, Float):
         return x if x == 0 or not math.isfinite(x) else float(math.floor(x))
     if func == "min":

@@ -62,6 +62,8 @@ def value_literal(value, t: Type) -> str:
     """The literal of a run-time value (a float already rounded to t's precision)."""
     if isinstance(t, Float):
         return float_literal(value, t.bits)
+    if not isinstance(t, (Int, Bool)):
+        raise ValueError(f"the C backend has no constant of type {t}")
     return const_literal(nodes.Const(value, t))
 
 
@@ -79,4 +81,6 @@ def const_literal(c: nodes.Const) -> str:
 def zero_literal(t: Type) -> str:
     """The initial value of a field without one."""
     scalar = t.element if isinstance(t, Pool) else t
+    if not isinstance(scalar, (Float, Int, Bool)):
+        raise ValueError(f"the C backend has no constant of type {t}")
     return const_literal(nodes.Const(False if isinstance(scalar, Bool) else 0, scalar))

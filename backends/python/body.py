@@ -380,7 +380,9 @@ def _same_order(python_events: list, ir_events: list) -> bool:
 
 
 def _segments(events: list) -> tuple:
-    calls, reads, current = [], [], set()
+    calls: list = []
+    reads: list[frozenset] = []
+    current: set = set()
     for kind, key in events:
         if kind == "c":
             calls.append(key)

@@ -235,6 +235,7 @@ class ModuleEmitter:
         if not comp.loops:
             return f"COMPONENT {comp.name} ({where}{embedded}): no LOOP."
         groups = "one rate group" if len(comp.loops) == 1 else f"{len(comp.loops)} rate groups"
+        assert comp.base_tick_seconds is not None  # a component with LOOPs has a base tick
         return f"COMPONENT {comp.name} ({where}{embedded}): {groups}, base tick {_seconds(comp.base_tick_seconds)}."
 
     def signature(self, comp: nodes.Component) -> str:
@@ -281,6 +282,7 @@ class ModuleEmitter:
         return lines
 
     def container(self, comp: nodes.Component, f: nodes.Field, name: str) -> str:
+        assert isinstance(f.type, (Pool, List))
         element = f.type.element
         rounding = self.exact and isinstance(element, Float) and element.bits == 32
         convert = [self.need("f32")] if rounding else []
@@ -302,9 +304,9 @@ class ModuleEmitter:
     def body_emitter(self, comp: nodes.Component, body: nodes.Block, params=()) -> BodyEmitter:
         uses = temp_uses(body)
         temps = {
-            f"_t{i.dest.id}"
+            f"_t{dest.id}"
             for i in instructions(body)
-            if getattr(i, "dest", None) is not None and isinstance(i.dest, nodes.Temp)
+            if isinstance(dest := getattr(i, "dest", None), nodes.Temp)
         }
         scope = Scope({"self"} | temps, parent=self.module_scope)
         for p in params:
@@ -397,6 +399,7 @@ class ModuleEmitter:
             body += [run] if loop.every == 1 else [f"if tick % {loop.every} == 0:", f"    {run}"]
         body.append(f"self.{TICK} = (tick + 1) % {_period_lcm(comp)}")
         order = ", ".join(f"{loop.name} every {_nth(loop.every)}" for loop in comp.loops)
+        assert comp.base_tick_seconds is not None  # a component with LOOPs has a base tick
         return {
             "alias": None,
             "doc": comment(f"One base tick ({_seconds(comp.base_tick_seconds)}): {order}."),

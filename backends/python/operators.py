@@ -159,6 +159,7 @@ class Printer:
             case nodes.Convert(operand=a, factor=f):
                 if f.is_one:
                     return args[0]
+                assert isinstance(a.type, Float)  # a unit conversion scales a float
                 factor = self.float_literal(factor_value(f, a.type.bits, self.exact))
                 return self.rounded(binary("*", MUL, args[0], factor), a.type)
             case nodes.Cast(operand=a, dest=d):
@@ -228,6 +229,7 @@ class Printer:
                 return binary(symbol, prec, a, b)
             # Wrapping modulo 2^32 commutes with + - *, so one wrap at the end of a chain suffices.
             return self.wrap(binary(symbol, prec, a.ring or a, b.ring or b))
+        assert isinstance(t, Float)  # the arithmetic of the other types returned above
         if divisor is not None:  # the divisor as the generated code holds it, rounded once
             divisor = float_const(divisor, t.bits, self.exact)
         if op == "div" and divisor in (None, 0):  # Python raises on a zero divisor; IEEE does not
@@ -239,11 +241,15 @@ class Printer:
 
     def bool_compare(self, instr: nodes.BinOp, a: Expr, b: Expr) -> Expr:
         """`x == TRUE` is `x` (ruff E712 forbids comparing with True); both operands are BOOL."""
-        left_const = isinstance(instr.left, nodes.Const)
-        if left_const and isinstance(instr.right, nodes.Const):
-            equal = instr.left.value == instr.right.value
+        left, right = instr.left, instr.right
+        if isinstance(left, nodes.Const) and isinstance(right, nodes.Const):
+            equal = left.value == right.value
             return Expr(str(equal if instr.op == "eq" else not equal), ATOM)
-        value, other = (instr.left.value, b) if left_const else (instr.right.value, a)
+        if isinstance(left, nodes.Const):
+            value, other = left.value, b
+        else:
+            assert isinstance(right, nodes.Const)  # the caller checked that one operand is
+            value, other = right.value, a
         keep = bool(value) == (instr.op == "eq")
         return other if keep else Expr(f"not {parens(other, CMP).text}", NOT, other.events)
 
