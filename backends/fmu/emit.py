@@ -275,7 +275,9 @@ def _unit_definitions(comp: dict) -> ET.Element | None:
     """One Unit per unit as written: SI base exponents, factor and offset (SI = factor * x +
     offset, FMI's and the interface's convention); seconds for time. A unit with a rational
     exponent has no BaseUnit (FMI's exponents are integers): its name alone is given."""
-    records = {"s": {"dimension": {"s": 1}, "factor_value": 1.0, "offset_value": 0.0}}
+    records: dict[str, dict] = {  # the interface document's unit records (JSON objects)
+        "s": {"dimension": {"s": 1}, "factor_value": 1.0, "offset_value": 0.0}
+    }
     for s in comp["signals"]:
         unit = s["unit"]
         if s["precision"] in ("F32", "F64") and unit is not None and unit["written"] != "1":
