@@ -61,7 +61,7 @@ class ProgressBar:
         self.stream.flush()
 
 
-BACKENDS = ("py", "py-exact", "c")
+BACKENDS = ("py", "py-exact", "c", "qemu-m7")
 
 
 class ControllerSourceError(Exception):
@@ -109,7 +109,7 @@ def _compiled(path: Path, component: str | None, backend: str) -> Callable[[], o
         data = path.read_bytes()
     except OSError as error:
         raise ControllerInterfaceError(f"cannot read {path}: {error.strerror}") from None
-    target = "c" if backend == "c" else "py"
+    target = "c" if backend in ("c", "qemu-m7") else "py"
     result = compile_source(data, str(path), target)
     if not result.ok:
         raise ControllerSourceError(
@@ -131,7 +131,11 @@ def _compiled(path: Path, component: str | None, backend: str) -> Callable[[], o
             f"{path} has no component {component!r} (it has {', '.join(names) or 'none'})"
         )
     class_name = next(c for c in doc["components"] if c["name"] == component)["access"]["class"]
-    if backend == "c":
+    if backend == "qemu-m7":  # processor-in-the-loop (docs/timing.md)
+        from aerolang.timing.pil import controller_class
+
+        cls = controller_class(module, component, doc, class_name)
+    elif backend == "c":
         from aerolang.toolchain.loader import CLoadError, load_module
 
         try:
@@ -252,7 +256,7 @@ def main(argv: list[str] | None = None) -> int:
         "--backend",
         choices=BACKENDS,
         help="how to build a FILE.aero controller: py (default), py-exact (bit-identical to C), "
-        "or c (the C build through cffi)",
+        "c (the C build through cffi) or qemu-m7 (the C on an emulated Cortex-M7)",
     )
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -295,6 +299,15 @@ def main(argv: list[str] | None = None) -> int:
 
         target = next(iter(results.values())).scenario.flight.target_cl
         write_plots({name: r.series for name, r in results.items()}, args.output, target)
+        if args.backend == "qemu-m7":
+            from aerolang.timing.pil import plot_instructions
+
+            for name, result in results.items():
+                bound = getattr(controllers.get(name), "step_bound_instructions", None)
+                title = f"{name}: step() of the controller on an emulated Cortex-M7 (mps2-an500)"
+                plot_instructions(
+                    result.series, bound, args.output / f"{name}.instructions.png", title
+                )
     print(table1(results))
     print(f"wrote {args.output}/")
     return 0

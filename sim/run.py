@@ -62,6 +62,10 @@ COLUMNS = {
     "pitch": ("rad", "pitch attitude (the angle of attack in trimmed flight)"),
     "elevator": ("rad", "elevator angle, trailing edge down positive (0 unless dynamics.enabled)"),
     "gust": ("m/s", "vertical gust velocity at the wing's root quarter chord"),
+    "controller_instructions": (
+        "1",
+        "instructions of the controller's step() at this row (--backend qemu-m7; -1 otherwise)",
+    ),
 }
 
 
@@ -198,7 +202,7 @@ def _fly(
         raise SimulationError(f"in the initial trim and wake warm-up: {error}") from None
     commands = state.copy()
     record = {name: np.empty(n_steps) for name in COLUMNS}
-    fault, mode = -1, -1
+    fault, mode, instructions = -1, -1, -1
     invalid_commands = 0
     report_every = max(1, n_steps // 200)
     noise = np.random.default_rng(scenario.sensors.seed).standard_normal((n_steps, 2))
@@ -218,6 +222,7 @@ def _fly(
         loads = solution.loads
         profile = wing_profile_drag(loads, camber, flight.dynamic_viscosity, polar)
         cl_meas = loads.CL + noise[n, 0]
+        instructions = -1  # recorded on the rows where the controller steps
         if port is not None and n % stride == 0:
             try:
                 # Plain Python floats: a generated class or a cffi struct gets the same type either way.
@@ -235,6 +240,7 @@ def _fly(
                 invalid_commands += 1
             fault = -1 if out.fault is None else int(out.fault)
             mode = -1 if out.mode is None else out.mode
+            instructions = getattr(port.controller, "last_step_instructions", -1)
             pitch_cmd = getattr(port.controller, "pitch_cmd", None)  # the optional pitch channel
             finite = isinstance(pitch_cmd, (int, float)) and math.isfinite(pitch_cmd)
             motion.pitch_override = float(pitch_cmd) if finite else None
@@ -262,6 +268,7 @@ def _fly(
             moved.pitch,
             moved.elevator,
             moved.gust,
+            instructions,
         )
         for name, value in zip(COLUMNS, row):
             record[name][n] = value

@@ -7,7 +7,8 @@
  * Debian's qemu-system-arm 7.2 ships no qemu-plugin.h, so the few API-v1 declarations used are
  * repeated here, as in aerolang/toolchain/arm/qemu_insn_count.c.
  * Use:   qemu-system-arm ... -plugin ./libqemu_call_count.so,entry=0x...,ret=0x...[,ret=0x...] -d plugin
- * Prints "call_count: calls=N max=M min=K" on stderr at exit. Instructions, not cycles.
+ * Prints "call_count: calls=N max=M min=K" on stderr at exit, and with each=1 also
+ * "call_count: n=N" as each call returns. Instructions, not cycles.
  */
 #include <stdint.h>
 #include <stdio.h>
@@ -54,6 +55,7 @@ static uint64_t started;
 static uint64_t calls;
 static uint64_t most;
 static uint64_t least = UINT64_MAX;
+static int each;  /* each=1: print every call's count as it ends (processor-in-the-loop) */
 
 static void on_entry(unsigned int vcpu, void *userdata)
 {
@@ -78,6 +80,11 @@ static void on_return(unsigned int vcpu, void *userdata)
         }
         if (n < least) {
             least = n;
+        }
+        if (each) {
+            char line[64];
+            snprintf(line, sizeof line, "call_count: n=%llu\n", (unsigned long long)n);
+            qemu_plugin_outs(line);
         }
     }
 }
@@ -124,6 +131,8 @@ int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_t *info, int argc, 
     for (i = 0; i < argc; i++) {
         if (strncmp(argv[i], "entry=", 6) == 0) {
             entry_addr = strtoull(argv[i] + 6, NULL, 0);
+        } else if (strcmp(argv[i], "each=1") == 0) {
+            each = 1;
         } else if (strncmp(argv[i], "ret=", 4) == 0 && n_ret < MAX_RET) {
             ret_addr[n_ret++] = strtoull(argv[i] + 4, NULL, 0);
         } else {
