@@ -27,6 +27,10 @@ from aerolang.verify.solvers import check
 
 # Candidate bounds per side of a field's initial value: the nearest constants of the program.
 MAX_BOUNDS = 12
+# The share of the remaining time one tier of invariant inference may take.
+INFERENCE_SHARE = 0.25
+# After simulation, the tightest bounds kept per side of a field for the SMT filter.
+KEPT_PER_SIDE = 4
 
 
 @dataclass(slots=True)
@@ -61,80 +65,154 @@ class Engine:
         self.lemmas: list[tuple[str, object]] = []  # (description, state -> BoolRef)
         self.lemma_seconds = 0.0
         self.reason = ""
+        self._bmc: dict | None = None
+        self._inference = None  # (candidates after simulation, states and base of the queries)
+        self._lemma_candidates: list[Candidate] = []
 
     def query(self, assertions, want_model=False):
         facts = list(self.model.functions.facts)
         return check(assertions + facts, self.limits.solver, self.limits.remaining(), want_model)
 
     # --- 1. invariant inference ---------------------------------------------------------------
-    def infer_invariants(self) -> None:
+    def infer_invariants(self, tiers=(0, 1, 2)) -> None:
+        """Houdini in tiers, each assuming the invariants of the tiers before it: finiteness, then
+        I32 bounds, then float bounds. A tier that does not finish in its share of the time is
+        dropped whole (its survivors would not be proved yet); the earlier tiers stand."""
         start = time.perf_counter()
-        candidates = self.candidates()
-        init = self.model.initial_state()
-        kept = []
-        for desc, fact in candidates:
-            if z3.is_true(z3.simplify(fact(init))):
-                kept.append((desc, fact))
-        s0, cons = self.model.free_state("h")
-        inputs = self.model.inputs(0)
-        s1, _, assume = self.model.step(s0, inputs)
-        before = {d: f(s0) for d, f in kept}
-        after = {d: f(s1) for d, f in kept}
-        while kept and self.limits.remaining() > 0:
-            names = [d for d, _ in kept]
-            answer = self.query(
+        if self._inference is None:
+            init = self.model.initial_state()
+            found = [c for c in self.candidates() if z3.is_true(z3.simplify(c.term(init)))]
+            s0, cons = self.model.free_state("h")
+            s1, _, assume = self.model.step(s0, self.model.inputs(0))
+            self._inference = (self.simulate(found), s0, s1, [*cons, *assume])
+        candidates, s0, s1, base = self._inference
+        lemmas: list[Candidate] = self._lemma_candidates
+        all_tiers = [
+            [c for c in candidates if c.kind == "finite"],
+            [c for c in candidates if c.kind != "finite" and c.bits == 0],
+            [c for c in candidates if c.kind != "finite" and c.bits != 0],
+        ]
+        for index in tiers:
+            budget = time.perf_counter() + INFERENCE_SHARE * max(self.limits.remaining(), 0)
+            known = [c.term(s0) for c in lemmas]
+            lemmas += self._houdini(all_tiers[index], [*base, *known], s0, s1, budget)
+        self.lemmas = [(c.text, c.term) for c in lemmas]
+        self.lemma_seconds += time.perf_counter() - start
+
+    def _houdini(self, candidates, base, s0, s1, budget: float) -> list["Candidate"]:
+        before = {c.text: c.term(s0) for c in candidates}
+        after = {c.text: c.term(s1) for c in candidates}
+        kept = list(candidates)
+        while kept:
+            left = budget - time.perf_counter()
+            if left <= 0:
+                return []
+            answer = check(
                 [
-                    *cons,
-                    *assume,
-                    *(before[d] for d in names),
-                    sem.disj(*(z3.Not(after[d]) for d in names)),
+                    *base,
+                    *self.model.functions.facts,
+                    *(before[c.text] for c in kept),
+                    sem.disj(*(z3.Not(after[c.text]) for c in kept)),
                 ],
-                want_model=True,
+                self.limits.solver,
+                min(left, self.limits.remaining()),
+                True,
             )
             if answer.status == "unsat":
-                break
+                return kept
             if answer.status != "sat":
-                kept = []  # undecided: no lemma rather than an unproved one
-                break
+                return []  # undecided: no lemma rather than an unproved one
             m = answer.model
-            kept = [(d, f) for d, f in kept if z3.is_true(m.eval(after[d], model_completion=True))]
-        self.lemmas = kept
-        self.lemma_seconds = time.perf_counter() - start
+            kept = [c for c in kept if z3.is_true(m.eval(after[c.text], model_completion=True))]
+        return kept
 
-    def candidates(self) -> list[tuple[str, object]]:
+    def simulate(
+        self, candidates: list["Candidate"], runs: int = 8, steps: int = 200
+    ) -> list["Candidate"]:
+        """Drop the candidates that concrete runs falsify (the reference interpreter on INPUTs drawn,
+        from a fixed seed, among the program's constants, extremes, NaN and infinities, and meeting
+        the REQUIREs), then keep the two tightest bounds left on each side of each field: SMT then
+        checks far fewer, and far fewer false, candidates. Dropping a candidate is always sound."""
+        import random
+
+        from aerolang.verify.replay import ClauseInterpreter
+
+        if self.model.free_params or not candidates:
+            return candidates
+        interp = ClauseInterpreter(self.model.module)
+        rng = random.Random(1)
+        pool = sorted(self.constants())
+        span = min(max((abs(c) for c in pool), default=1.0), 1e6)
+        requires = [c for c in self.model.root.clauses if c.kind == "REQUIRE"]
+        alive = list(candidates)
+        params = self.model.given_params
+        for _ in range(runs):
+            try:
+                inst = interp.instantiate(self.model.root.name, **params)
+            except Exception:
+                return candidates
+            current = {
+                k: _draw(rng, self.model.fields[k].type, pool, span) for k in self.model.input_keys
+            }
+            for _ in range(steps):
+                for _attempt in range(20):
+                    # signals persist and drift (a sensor is continuous), with jumps, NaN and
+                    # infinities now and then
+                    for key in self.model.input_keys:
+                        t = self.model.fields[key].type
+                        if (
+                            rng.random() < 0.1
+                            or not isinstance(t, Float)
+                            or not math.isfinite(current[key])
+                        ):
+                            current[key] = _draw(rng, t, pool, span)
+                        else:
+                            current[key] *= 1 + rng.gauss(0, 0.02)
+                        interp.write(inst, key[0], current[key])
+                    if all(interp.holds(c, inst, {}) for c in requires):
+                        break
+                else:
+                    break
+                try:
+                    interp.step(inst)
+                except Exception:  # an index error ends the run; the obligation says so
+                    break
+                alive = [c for c in alive if c.holds(_field(inst, c.key))]
+        by_side: dict = {}
+        for c in alive:
+            by_side.setdefault((c.key, c.kind), []).append(c)
+        out = []
+        for (_key, kind), group in by_side.items():
+            if kind == "ge":
+                group.sort(key=lambda c: -c.bound)
+            elif kind == "le":
+                group.sort(key=lambda c: c.bound)
+            out += group[:KEPT_PER_SIDE]
+        return out
+
+    def candidates(self) -> list["Candidate"]:
         thresholds = sorted(self.constants())
         out = []
         for key, f in self.model.fields.items():
             if f.kind == "PARAM" or f.kind == "INPUT" or isinstance(f.type, (Pool, Bool)):
                 continue
-            name = ".".join(key)
             if isinstance(f.type, Float):
                 bits = f.type.bits
-                out.append((f"is_finite({name})", lambda s, k=key: _finite(s[k])))
+                out.append(Candidate(key, "finite", 0.0, bits))
                 init = float(f.init.value) if f.init is not None else 0.0
-                below = [c for c in thresholds if c <= init][-MAX_BOUNDS:]
-                above = [c for c in thresholds if c >= init][:MAX_BOUNDS]
-                for c in below:
-                    out.append(
-                        (
-                            f"{name} >= {c:g}",
-                            lambda s, k=key, c=c, b=bits: z3.fpGEQ(s[k], _lit(c, b, "down")),
-                        )
-                    )
-                for c in above:
-                    out.append(
-                        (
-                            f"{name} <= {c:g}",
-                            lambda s, k=key, c=c, b=bits: z3.fpLEQ(s[k], _lit(c, b, "up")),
-                        )
-                    )
+                values = sorted({_outward(c, bits, "down") for c in thresholds if c <= init})
+                out += [Candidate(key, "ge", c, bits) for c in values[-MAX_BOUNDS:]]
+                values = sorted({_outward(c, bits, "up") for c in thresholds if c >= init})
+                out += [Candidate(key, "le", c, bits) for c in values[:MAX_BOUNDS]]
             elif isinstance(f.type, Int):
                 init = int(f.init.value) if f.init is not None else 0
                 ints = sorted({int(c) for c in thresholds if c == int(c) and abs(c) < 2**31})
-                for c in [c for c in ints if c <= init][-2:]:
-                    out.append((f"{name} >= {c}", lambda s, k=key, c=c: s[k] >= c))
-                for c in [c for c in ints if c >= init][:2]:
-                    out.append((f"{name} <= {c}", lambda s, k=key, c=c: s[k] <= c))
+                out += [
+                    Candidate(key, "ge", c, 0) for c in [c for c in ints if c <= init][-MAX_BOUNDS:]
+                ]
+                out += [
+                    Candidate(key, "le", c, 0) for c in [c for c in ints if c >= init][:MAX_BOUNDS]
+                ]
         return out
 
     def constants(self) -> set[float]:
@@ -175,18 +253,27 @@ class Engine:
     def bmc(self, targets: list[Target], depth_limit: int) -> int:
         """Search for violations up to `depth_limit` steps; returns the depth fully checked. At each
         depth one query asks whether any pending obligation fails; a model names those that do."""
-        state = self.model.initial_state()
-        path: list[z3.BoolRef] = [f(state) for _, f in self.lemmas]
-        inputs_per_step: list[dict] = []
-        pending = {t.key for t in targets}
-        obligations = self.model.state_obligations(state)
-        checked = -1
-        for depth in range(depth_limit + 1):
-            if depth > 0:
+        if self._bmc is None:  # resumable: a later call goes on from the depth reached
+            state = self.model.initial_state()
+            self._bmc = {
+                "state": state,
+                "path": [f(state) for _, f in self.lemmas],
+                "inputs": [],
+                "obligations": self.model.state_obligations(state),
+                "depth": 0,
+                "checked": -1,
+            }
+        run = self._bmc
+        path, inputs_per_step = run["path"], run["inputs"]
+        pending = {t.key for t in targets if self.verdicts[t.key].status == "unknown"}
+        checked = run["checked"]
+        for depth in range(run["depth"], depth_limit + 1):
+            if depth > 0 and depth > len(inputs_per_step):
                 inputs = self.model.inputs(depth - 1)
                 inputs_per_step.append(inputs)
-                state, obligations, assume = self.model.step(state, inputs)
-                path += assume + [f(state) for _, f in self.lemmas]
+                run["state"], run["obligations"], assume = self.model.step(run["state"], inputs)
+                path += assume + [f(run["state"]) for _, f in self.lemmas]
+            obligations = run["obligations"]
             while True:
                 here = [ob for ob in obligations if ob.target.key in pending]
                 if not here:
@@ -225,7 +312,8 @@ class Engine:
                         m, {k: self.model.param_values[k] for k, _ in self.model.free_params}
                     )
                     pending.discard(key)
-            checked = depth
+            checked = run["checked"] = depth
+            run["depth"] = depth + 1
         return checked
 
     def values(self, m: z3.ModelRef, terms: dict) -> dict:
@@ -236,9 +324,9 @@ class Engine:
         return out
 
     # --- 3. k-induction ---------------------------------------------------------------------
-    def induction(self, targets: list[Target], proved_before: list[Target]) -> None:
-        open_targets = [t for t in targets]
-        for k in range(1, self.limits.max_k + 1):
+    def induction(self, targets: list[Target], proved_before: list[Target], ks=None) -> None:
+        open_targets = [t for t in targets if self.verdicts[t.key].status == "unknown"]
+        for k in ks if ks is not None else range(1, self.limits.max_k + 1):
             if not open_targets or self.limits.remaining() <= 0:
                 return
             state, cons = self.model.free_state(f"k{k}")
@@ -299,6 +387,82 @@ class Engine:
                 candidates = [t for t in candidates if t.key not in failing]
 
 
+@dataclass(frozen=True, slots=True)
+class Candidate:
+    """A candidate invariant: field `key` is finite, or >= / <= `bound` (I32 when bits == 0)."""
+
+    key: tuple[str, ...]
+    kind: str  # finite ge le
+    bound: float
+    bits: int
+
+    @property
+    def text(self) -> str:
+        name = ".".join(self.key)
+        if self.kind == "finite":
+            return f"is_finite({name})"
+        bound = int(self.bound) if self.bits == 0 else f"{self.bound:.9g}"
+        return f"{name} {'>=' if self.kind == 'ge' else '<='} {bound}"
+
+    def term(self, state):
+        x = state[self.key]
+        if self.kind == "finite":
+            return _finite(x)
+        if self.bits == 0:
+            return x >= int(self.bound) if self.kind == "ge" else x <= int(self.bound)
+        c = sem.float_value(self.bound, self.bits)
+        return z3.fpGEQ(x, c) if self.kind == "ge" else z3.fpLEQ(x, c)
+
+    def holds(self, value) -> bool:
+        if self.kind == "finite":
+            return math.isfinite(value)
+        return value >= self.bound if self.kind == "ge" else value <= self.bound
+
+
+def _field(inst, key):
+    for name in key[:-1]:
+        inst = inst.subs[name]
+    return inst.fields[key[-1]]
+
+
+def _draw(rng, t, pool: list[float], span: float):
+    if isinstance(t, Bool):
+        return rng.random() < 0.5
+    if isinstance(t, Int):
+        choice = rng.random()
+        if choice < 0.3:
+            ints = [int(c) for c in pool if c == int(c) and abs(c) < 2**31] or [0]
+            return rng.choice(ints) + rng.choice((-1, 0, 0, 1))
+        if choice < 0.35:
+            return rng.choice((-(2**31), 2**31 - 1))
+        return rng.randint(-1000, 1000)
+    if isinstance(t, Pool):
+        return [_draw(rng, t.element, pool, span) for _ in range(t.size)]
+    choice = rng.random()
+    if choice < 0.05:
+        return math.nan
+    if choice < 0.1:
+        return rng.choice((math.inf, -math.inf))
+    if choice < 0.3 and pool:
+        c = rng.choice(pool)
+        return c * (1 + rng.uniform(-0.01, 0.01))
+    if choice < 0.9 and pool:  # between two constants: inside the ranges the program checks
+        return rng.uniform(rng.choice(pool), rng.choice(pool))
+    return rng.uniform(-2 * span, 2 * span) * rng.choice((1.0, 1e-2, 1e-4))
+
+
+def _outward(c: float, bits: int, direction: str) -> float:
+    """c as a float of that precision, rounded outward so a bound stays the stated one or looser."""
+    if bits == 64:
+        return c
+    r = struct.unpack("<f", struct.pack("<f", c))[0]
+    if direction == "down" and r > c:
+        r = struct.unpack("<f", struct.pack("<f", math.nextafter(r, -math.inf)))[0]
+    if direction == "up" and r < c:
+        r = struct.unpack("<f", struct.pack("<f", math.nextafter(r, math.inf)))[0]
+    return r
+
+
 def _order(key: str):
     kind, _, rest = key.partition(" ")
     return (kind, rest)
@@ -306,19 +470,6 @@ def _order(key: str):
 
 def _finite(x):
     return z3.Not(z3.Or(z3.fpIsNaN(x), z3.fpIsInf(x)))
-
-
-def _lit(c: float, bits: int, direction: str):
-    """c as a float of that precision, rounded outward so the bound stays the stated one or looser."""
-    if bits == 64:
-        return sem.float_value(c, 64)
-    r = struct.unpack("<f", struct.pack("<f", c))[0]
-    if direction == "down" and r > c:
-        r = math.nextafter(r, -math.inf)
-        r = struct.unpack("<f", struct.pack("<f", r))[0]
-    if direction == "up" and r < c:
-        r = struct.unpack("<f", struct.pack("<f", math.nextafter(r, math.inf)))[0]
-    return sem.float_value(r, 32)
 
 
 def _fp_to_float(v) -> float:

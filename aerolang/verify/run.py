@@ -82,14 +82,28 @@ def verify_component(
     for t in targets:
         engine.verdicts[t.key] = Verdict(t, "unknown")
     try:
-        engine.infer_invariants()
+        # cheap invariants first (finiteness, I32 bounds); float bounds only if they are needed
+        engine.infer_invariants(tiers=(0, 1))
+        # k-induction with its base case interleaved: BMC to depth k - 1, then the step case at k;
+        # then, for what is left, BMC deeper for a counterexample
+        proved: list[Target] = []
+        checked = -1
+        for k in range(1, limits.max_k + 1):
+            checked = engine.bmc(targets, k - 1)
+            if checked < k - 1:
+                break
+            engine.induction(targets, proved, ks=[k])
+            if all(engine.verdicts[t.key].status != "unknown" for t in targets):
+                break
+        if any(engine.verdicts[t.key].status == "unknown" for t in targets):
+            engine.infer_invariants(tiers=(2,))
+            engine.induction(targets, proved, ks=range(1, max(checked, 0) + 2))
         outcome.lemmas = [d for d, _ in engine.lemmas]
         outcome.lemma_seconds = engine.lemma_seconds
         depth = limits.bmc_depth or max(2, model.hyperperiod + 1)
-        checked = engine.bmc(targets, depth)
+        if any(engine.verdicts[t.key].status == "unknown" for t in targets) and checked < depth:
+            checked = engine.bmc(targets, max(depth, checked))
         outcome.bmc_depth = checked
-        open_targets = [t for t in targets if engine.verdicts[t.key].status == "unknown"]
-        engine.induction(open_targets, [])
     except Unsupported as err:
         outcome.problem = str(err)
     for t in targets:
