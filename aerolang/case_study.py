@@ -26,6 +26,9 @@ from aerolang.diagnostics import render_text
 ROOT = Path(__file__).resolve().parent.parent
 CONTROLLER = ROOT / "examples" / "morphing_wing.aero"
 COMPONENT = "MorphingWingController"
+# The sensitivity row: the paper's integral gain beside one that reaches its 4.2 s settling time
+# (docs/case-study.md: with KP = 0.5 m the integral time constant is (1 + KP g) / (KI g), g = CL/b).
+FAST_INTEGRAL_GAIN = "0.6m/s"
 
 
 def compiled_module(target: str):
@@ -57,6 +60,44 @@ def _with_duration(scenario, duration: float | None):
     return dataclasses.replace(
         scenario, simulation=dataclasses.replace(scenario.simulation, duration=duration)
     )
+
+
+def fast_gain_controller():
+    """The generated C controller with span_loop.KI = FAST_INTEGRAL_GAIN (a PARAM written before
+    the first step, as the sweep does; every other gain the paper's)."""
+    from aerolang.sim.sweep import compile_controller, make_controller, param_value
+
+    build = compile_controller(CONTROLLER, COMPONENT, "c")
+    value = param_value(build, "span_loop.KI", FAST_INTEGRAL_GAIN)
+    return make_controller(build, {"span_loop.KI": value})
+
+
+def sensitivity_table(paper, fast) -> str:
+    """The gains' row: Table 1's morphing figures at the paper's gains and at the fast KI."""
+
+    def settling(m) -> str:
+        return ", ".join("never" if t is None else f"{t:.2f}" for t in m.settling_times)
+
+    rows = [
+        "| gains (generated C controller) | mean L/D | CL RMSE | mean span (m) | settling (s), "
+        "30 s / 80 s step |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for label, result in (
+        ("paper: KP 0.5 m, KI 0.1 m/s", paper),
+        (f"KP 0.5 m, KI {FAST_INTEGRAL_GAIN.replace('m/s', ' m/s')}", fast),
+    ):
+        m = result.metrics
+        rows.append(
+            f"| {label} | {m.mean_lift_to_drag:.3f} | {m.cl_rmse:.4f} | {m.mean_span:.3f} | "
+            f"{settling(m)} |"
+        )
+    p, f = paper.metrics, fast.metrics
+    rows.append(
+        f"| change | {100 * (f.mean_lift_to_drag / p.mean_lift_to_drag - 1):+.2f} % | "
+        f"{100 * (f.cl_rmse / p.cl_rmse - 1):+.1f} % | | |"
+    )
+    return "\n".join(rows)
 
 
 def identical(a, b) -> bool:
@@ -101,6 +142,7 @@ def main(argv: list[str] | None = None) -> int:
     results = {"rigid": simulate(rigid, None, ProgressBar("rigid"))}
     for name, make in controllers.items():
         results[name] = simulate(morphing, make(), ProgressBar(name))
+    fast = simulate(morphing, fast_gain_controller(), ProgressBar(f"KI {FAST_INTEGRAL_GAIN}"))
 
     print()
     print(
@@ -114,6 +156,9 @@ def main(argv: list[str] | None = None) -> int:
             f"  {name:22s} L/D {m.mean_lift_to_drag:.4f}  CL RMSE {m.cl_rmse:.5f}  span {m.mean_span:.4f} m  "
             f"camber {m.mean_camber:.4f}"
         )
+    print()
+    print("sensitivity to the span loop's integral gain (settling band 2 % of CL*):")
+    print(sensitivity_table(results["aerolang c (cffi)"], fast))
     agree = identical(results["aerolang py --exact"], results["aerolang c (cffi)"])
     print(
         f"backends agree: Python --exact and C (cffi, -O2) time series are "
