@@ -3,6 +3,7 @@ and heave (`dynamics.enabled`), through the scenario's gust field (`gust.kind`).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -30,6 +31,28 @@ def gust_field(scenario: Scenario, schedule: AirspeedSchedule) -> GustField | No
         extent = max(1.05 * total + 20.0, 8.0 * gust.scale_length)
         return DrydenTurbulence(gust.intensity, gust.scale_length, gust.seed, extent)
     return None
+
+
+def path_frame(solution: CoupledSolution, gust: float, airspeed: float) -> CoupledSolution:
+    """Quasi-steady loads in a gust are normal and parallel to the gust-tilted relative wind; turn
+    lift and induced drag back to the flight path (the free wake's loads already are): the lift
+    vector tilted forward by delta = atan(w_g / V) gives a thrust L sin(delta)."""
+    if gust == 0.0:
+        return solution
+    loads = solution.loads
+    delta = math.atan(gust / airspeed)
+    cos, sin = math.cos(delta), math.sin(delta)
+    lift = loads.lift * cos + loads.induced_drag * sin
+    drag = loads.induced_drag * cos - loads.lift * sin
+    scale = lift / loads.lift
+    turned = dataclasses.replace(
+        loads,
+        lift=lift,
+        CL=loads.CL * scale,
+        induced_drag=drag,
+        CDi=loads.CDi * drag / loads.induced_drag,
+    )
+    return dataclasses.replace(solution, loads=turned)
 
 
 @dataclass(frozen=True, slots=True)
@@ -91,11 +114,21 @@ class Motion:
                 alpha = solution.loads.alpha
             else:
                 solution = aero.solve(span, camber, airspeed)
+                if gust != 0.0:  # level flight: the lift along the path, not the wind, is W
+                    delta = math.atan(gust / airspeed)
+                    weight = self.scenario.flight.weight
+                    for _ in range(3):
+                        drag = solution.loads.induced_drag
+                        required = (weight - drag * math.sin(delta)) / math.cos(delta)
+                        solution = aero.solve(span, camber, airspeed, lift=required)
+                    solution = path_frame(solution, gust, airspeed)
                 alpha = solution.loads.alpha - math.atan(gust / airspeed)
             return solution, MotionSample(alpha, 0.0, alpha, 0.0, gust)
         altitude, gamma, theta, _, _ = self.state
         alpha = theta - gamma
         solution = aero.solve_at(span, camber, airspeed, alpha, sample)
+        if not aero.free_wake:
+            solution = path_frame(solution, gust, airspeed)
         airframe = self.airframe
         self._forces = wing_forces(
             solution.loads, planform(self.scenario.wing, span), airframe, alpha
