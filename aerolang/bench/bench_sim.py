@@ -5,7 +5,11 @@ OpenBLAS, so it uses one core, independent of what the parent process has loaded
 time are both reported; the targets are judged on CPU time, which equals the one-core wall time
 on an otherwise idle machine and is not inflated when other jobs share the core (the load average
 is recorded). Targets: quasi-steady coupled case study <= 12 s (10x real time); free-wake mode at
-least real time. Results go to docs/bench-sim.md.
+least real time. Beside them, in the same run, the peers' own step times on the same 20 x 4 mesh
+(AeroSandbox's steady VLM solve, pterasoftware's free-wake step, timed in .venv-validate by
+aerolang/bench/bench_aero.py): one whole simulated step of ours (lattice, beam coupling, polar,
+controller, RK4) against one bare solve or step of theirs, as a ratio. Results go to
+docs/bench-sim.md.
 """
 
 import json
@@ -57,6 +61,45 @@ def run_case(path: str, duration: float | None) -> dict:
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
+PEER_OF_CASE = {
+    # case -> (peer figure key, what the peer's time is)
+    "morphing, coupled, quasi-steady (120 s)": ("aerosandbox_vlm_ms", "AeroSandbox VLM solve"),
+    "rigid baseline, quasi-steady (120 s)": ("aerosandbox_vlm_ms", "AeroSandbox VLM solve"),
+    "morphing, coupled, free wake (120 s)": (
+        "pterasoftware_step_ms",
+        "pterasoftware free-wake step",
+    ),
+}
+
+
+def peer_lines(rows: list) -> list[str]:
+    from aerolang.bench.bench_aero import peer_figures
+
+    peers = peer_figures()
+    if isinstance(peers, str):
+        return ["", peers]
+    lines = [
+        "",
+        "One simulated step of ours (CPU, everything included) against the peer's bare solve or "
+        "step on the same mesh (CPU, best batch), measured in this run:",
+        "",
+        "| case | ours per step [ms] | peer | peer per solve or step [ms] | peer / ours |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for name, figures, _target in rows:
+        key, label = PEER_OF_CASE.get(name, (None, None))
+        if figures is None or "error" in figures or key is None:
+            continue
+        ours = 1e3 * figures["cpu"] / figures["steps"]
+        if key in peers:
+            lines.append(
+                f"| {name} | {ours:.3f} | {label} | {peers[key]:.3g} | {peers[key] / ours:.1f}x |"
+            )
+        else:
+            lines.append(f"| {name} | {ours:.3f} | {label} | {peers.get(key + '_error')} | |")
+    return lines
+
+
 def main() -> None:
     rows = []
     for name, (path, duration, target) in CASES.items():
@@ -85,6 +128,7 @@ def main() -> None:
             f"{figures['mean_ld']:.3f} | "
             f"<= {target * figures['simulated']:.1f} s | {'yes' if met else 'NO'} |"
         )
+    lines += peer_lines(rows)
     table = "\n".join(lines)
     print(table)
     stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
