@@ -4,6 +4,12 @@ import difflib
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, settings
+
+# No timing in the tests: on a loaded machine a property test must not fail for being slow (no
+# per-example deadline, no "input generation is slow" health check). Speed goals are in make bench.
+settings.register_profile("aerolang", deadline=None, suppress_health_check=[HealthCheck.too_slow])
+settings.load_profile("aerolang")
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -4,6 +4,7 @@ binding (E0204) and the unit variables of a generic PROC solved per call (ir/uni
 from aerolang.frontend import ast
 from aerolang.ir import builtins, nodes
 from aerolang.ir.context import ProcSig
+from aerolang.ir.lowering.host import LoweringHost
 from aerolang.ir.lowering.literals import precision_only
 from aerolang.ir.types import ERROR, I32, Error, Float, Int, List, Pool, Type
 from aerolang.ir.unify import solve_unit_variables
@@ -12,7 +13,7 @@ from aerolang.ir.units import Unit
 from aerolang.diagnostics import help_, note
 
 
-class CallLowering:
+class CallLowering(LoweringHost):
     """Mixed into BodyLowerer."""
 
     def call(self, e: ast.Call, hint: Type | None, want_value: bool) -> nodes.Operand | None:

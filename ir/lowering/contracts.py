@@ -7,6 +7,7 @@ over IR operands whatever expression produced them."""
 
 from aerolang.frontend import ast
 from aerolang.ir import nodes
+from aerolang.ir.lowering.host import LoweringHost
 from aerolang.ir.lowering.symbols import Symbol
 from aerolang.ir.types import BOOL, ERROR, I32, Bool, Error, Int, List
 from aerolang.ir.walk import instructions
@@ -23,7 +24,7 @@ _PLACE = {
 }
 
 
-class ContractLowering:
+class ContractLowering(LoweringHost):
     """Mixed into BodyLowerer. `clause_kind` is the kind of the clause being lowered, and
     `clause_owner` "component" or "proc", while one is; None otherwise."""
 

@@ -6,6 +6,7 @@ from fractions import Fraction
 
 from aerolang.frontend import ast
 from aerolang.ir import nodes
+from aerolang.ir.lowering.host import LoweringHost
 from aerolang.ir.lowering.literals import (
     ARITH,
     COMPARE,
@@ -26,7 +27,7 @@ I32_MIN_MAGNITUDE = -I32_MIN
 MAX_EXPONENT = I32_MAX
 
 
-class ExpressionLowering:
+class ExpressionLowering(LoweringHost):
     """Mixed into BodyLowerer."""
 
     def expr(self, e: ast.Expr, hint: Type | None) -> nodes.Operand:

@@ -6,6 +6,7 @@ from collections.abc import Callable
 
 from aerolang.frontend import ast
 from aerolang.ir import nodes
+from aerolang.ir.lowering.host import LoweringHost
 from aerolang.ir.lowering.symbols import Symbol
 from aerolang.ir.types import Error, Float, Int, List, Pool, Type
 from aerolang.ir.units import Unit, format_unit
@@ -14,7 +15,7 @@ from aerolang.diagnostics import Note, help_, note
 from aerolang.source import Span
 
 
-class TypingRules:
+class TypingRules(LoweringHost):
     """Mixed into BodyLowerer: the checks of a value against what its context requires."""
 
     def mixed_precision(self, e: ast.Binary, lt: Type, rt: Type) -> None:
