@@ -267,10 +267,13 @@ def main(argv: list[str] | None = None) -> int:
         }
         make = controller_factory(args.controller, args.backend) if args.controller else None
         controllers = {}
+        bindings = []
         for name, scenario in scenarios.items():  # every binding checked before any flight
             if make is not None and scenario.control.enabled:
                 controllers[name] = make()
-                bind(controllers[name], scenario.simulation.controller_period)
+                binding = bind(controllers[name], scenario.simulation.controller_period)
+                if binding.describe() not in bindings:
+                    bindings.append(binding.describe())
         results = {}
         for name, scenario in scenarios.items():
             progress = None if args.quiet else ProgressBar(name)
@@ -309,6 +312,8 @@ def main(argv: list[str] | None = None) -> int:
                     result.series, bound, args.output / f"{name}.instructions.png", title
                 )
     print(table1(results))
+    for line in bindings:
+        print(line)
     print(f"wrote {args.output}/")
     return 0
 

@@ -68,6 +68,7 @@ class BoundSignal:
     name: str  # the simulator's name (the same as the controller's source name)
     symbol: str  # the attribute that carries it on the controller object
     convert: Conversion  # simulator unit -> controller unit (inputs), or back (outputs)
+    units: str  # "m/s -> kt": from which unit to which
 
 
 @dataclass(frozen=True, slots=True)
@@ -78,14 +79,17 @@ class Binding:
     fault: str | None
     mode: str | None
 
-    def describe(self) -> list[str]:
-        """One line per converted signal, for the run's report."""
-        return [
-            f"{s.name}: x {float(s.convert.ratio):.9g}"
-            + (f" + {float(s.convert.shift):.9g}" if s.convert.shift else "")
+    def describe(self) -> str:
+        """The conversions made at the boundary, for the run's report."""
+        converted = [
+            f"{s.name} {s.units} (x {float(s.convert.ratio):.9g}"
+            + (f" + {float(s.convert.shift):.9g})" if s.convert.shift else ")")
             for s in (*self.inputs, *self.outputs)
             if not s.convert.identity
         ]
+        return f"controller {self.component} bound by name and unit: " + (
+            ", ".join(converted) if converted else "every signal in the simulator's units"
+        )
 
 
 def _sim_unit(text: str) -> dict:
@@ -182,7 +186,9 @@ def bind(
                 f"{who}: {kind} '{name}' is declared {_declared(s)}, but the simulator {given} "
                 f"{name} in {sim_unit} (dimension {ours['canonical']}): the dimensions differ"
             ) from None
-        return BoundSignal(name, s.get("symbol", name), convert)
+        theirs = s["unit"]["written"]
+        units = f"{sim_unit} -> {theirs}" if kind == "INPUT" else f"{theirs} -> {sim_unit}"
+        return BoundSignal(name, s.get("symbol", name), convert, units)
 
     inputs = tuple(bound(n, u, "INPUT") for n, u in INPUTS.items())
     outputs = tuple(bound(n, u, "OUTPUT") for n, u in OUTPUTS.items())

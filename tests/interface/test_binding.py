@@ -58,7 +58,13 @@ def test_a_kt_mm_controller_flies_as_its_si_twin(tmp_path, backend, capsys):
     si, kt = (_column(tmp_path / d / "short.csv", "span_cmd") for d in ("si", "kt"))
     assert len(si) == 500 and np.ptp(si) > 0.02  # the span loop moved
     assert np.max(np.abs(si - kt)) <= 1e-4  # m, over the whole run
-    assert "invalid commands 0" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "invalid commands 0" in out
+    assert (
+        "controller MorphingWingController bound by name and unit: airspeed m/s -> kt (x 1.94384449)"
+        in out
+    )
+    assert "span_meas m -> mm (x 1000), span_cmd mm -> m (x 0.001)" in out
 
 
 MISMATCHED = KT_MM.read_text().replace("INPUT airspeed: F32@kt", "INPUT airspeed: F32@ft")
