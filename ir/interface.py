@@ -419,12 +419,15 @@ class Conversion:
     def identity(self) -> bool:
         return self.ratio == 1 and self.shift == 0
 
-    def __call__(self, x: float) -> float:
+    def __call__(self, x: float, bits: int = 64) -> float:
+        """x converted, the exact result rounded once to binary64, or straight to binary32 for
+        an F32 target (never through binary64 first: that would round twice)."""
         if self.identity:
             return float(x)
         if not math.isfinite(x):
             return float(x) * float(self.ratio)  # inf keeps its sign, NaN stays NaN
-        return float(Fraction(x) * self.ratio + self.shift)
+        exact = Fraction(x) * self.ratio + self.shift
+        return round_binary32(exact) if bits == 32 else float(exact)
 
     def exact(self, x: Fraction) -> float:
         """An exact value (a decimal as written) converted, then rounded once."""

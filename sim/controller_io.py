@@ -69,6 +69,7 @@ class BoundSignal:
     symbol: str  # the attribute that carries it on the controller object
     convert: Conversion  # simulator unit -> controller unit (inputs), or back (outputs)
     units: str  # "m/s -> kt": from which unit to which
+    bits: int  # the precision the converted value is rounded to: the receiver's
 
 
 @dataclass(frozen=True, slots=True)
@@ -188,7 +189,8 @@ def bind(
             ) from None
         theirs = s["unit"]["written"]
         units = f"{sim_unit} -> {theirs}" if kind == "INPUT" else f"{theirs} -> {sim_unit}"
-        return BoundSignal(name, s.get("symbol", name), convert, units)
+        bits = 32 if kind == "INPUT" and s["precision"] == "F32" else 64
+        return BoundSignal(name, s.get("symbol", name), convert, units, bits)
 
     inputs = tuple(bound(n, u, "INPUT") for n, u in INPUTS.items())
     outputs = tuple(bound(n, u, "OUTPUT") for n, u in OUTPUTS.items())
@@ -266,7 +268,7 @@ class ControllerPort:
     def exchange(self, sensors: Sensors) -> Commands:
         controller, b = self.controller, self.binding
         for s in b.inputs:
-            setattr(controller, s.symbol, s.convert(getattr(sensors, s.name)))
+            setattr(controller, s.symbol, s.convert(getattr(sensors, s.name), s.bits))
         started = time.perf_counter()
         controller.step()
         self.step_time += time.perf_counter() - started

@@ -197,6 +197,12 @@ def test_conversions_are_exact_and_rounded_once():
     assert Conversion.between(_record("km/h"), _record("m/s")).exact(Fraction(45)) == 12.5
     with pytest.raises(UnitMismatch, match="different dimensions"):
         Conversion.between(_record("m"), _record("s"))
+    # To an F32 INPUT the exact result is rounded once, straight to binary32. 1 + 2^-24 lies
+    # halfway between two binary32 neighbours; a shift of 2^-80 puts the exact value just above,
+    # so it rounds up, where rounding to binary64 first would land on the tie and round to even.
+    nudged = Conversion(Fraction(1), Fraction(1, 2**80))
+    assert nudged(1 + 2**-24, 32) == 1 + 2**-23
+    assert float(np.float32(nudged(1 + 2**-24))) == 1.0  # through binary64: rounded twice
 
 
 def test_temperature_points_convert_with_their_offsets():
