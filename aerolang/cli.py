@@ -51,6 +51,12 @@ def _parser() -> argparse.ArgumentParser:
         "conditions; interface: the interface as JSON, with --target spelled for that target)",
     )
     p.add_argument(
+        "--contracts",
+        choices=("off", "check"),
+        default="off",
+        help="check: compile REQUIRE/ENSURE/INVARIANT/ASSERT into run-time checks (default off: no code)",
+    )
+    p.add_argument(
         "--exact",
         action="store_true",
         help="Python: round every F32 operation to binary32 and use the portable functions, "
@@ -161,7 +167,13 @@ def _run(args, data: bytes, check_only: bool) -> int:
     from aerolang.backends.fmu.emit import FmuError
 
     try:
-        written = generate(result.module, args.target, Path(args.output), exact=args.exact)
+        written = generate(
+            result.module,
+            args.target,
+            Path(args.output),
+            exact=args.exact,
+            check_contracts=args.contracts == "check",
+        )
     except OSError as err:
         print(f"aerolangc: cannot write to {args.output}: {err.strerror or err}", file=sys.stderr)
         return 2

@@ -15,18 +15,24 @@ def check(module: nodes.Module, target: str, diags: Diagnostics) -> None:
         check_c_names(module, diags)
 
 
-def generate(module: nodes.Module, target: str, out_dir: Path, exact: bool = False) -> list[Path]:
+def generate(
+    module: nodes.Module,
+    target: str,
+    out_dir: Path,
+    exact: bool = False,
+    check_contracts: bool = False,
+) -> list[Path]:
     """Write the generated files for `target` ("py", "c" or "fmu") into out_dir; return their
     paths."""
     out_dir.mkdir(parents=True, exist_ok=True)
     if target == "py":
         from aerolang.backends.python.emit import emit_module
 
-        return emit_module(module, out_dir, exact=exact)
+        return emit_module(module, out_dir, exact=exact, check_contracts=check_contracts)
     if target == "c":
         from aerolang.backends.c.emit import emit_module as emit_c
 
-        return emit_c(module, out_dir)
+        return emit_c(module, out_dir, check_contracts=check_contracts)
     if target == "fmu":
         from aerolang.backends.fmu.emit import emit_module as emit_fmu
 

@@ -276,6 +276,8 @@ class Interpreter:
                 raise _Returned(None if v is None else val(v))
             case nodes.Assert():
                 pass  # clauses change no result (ir/contracts.py compiles them into checks)
+            case nodes.ContractFailed(clause=c):
+                raise InterpreterError(f"line {c.span.line}: {c.kind} {c.text} does not hold")
             case _:
                 raise AssertionError(instr)
 

@@ -263,6 +263,15 @@ class Break:
     span: Span
 
 
+@dataclass(frozen=True, slots=True)
+class ContractFailed:
+    """Under --contracts check (ir/contracts.py): `clause` does not hold here. Python raises
+    ContractError naming it; C calls aero_contract_failed(clause.id)."""
+
+    clause: Clause
+    span: Span
+
+
 Instr = (
     BinOp
     | UnOp
@@ -281,6 +290,7 @@ Instr = (
     | Return
     | Assert
     | Break
+    | ContractFailed
 )
 
 # --- declarations -------------------------------------------------------------------------

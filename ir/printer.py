@@ -100,6 +100,8 @@ def instr_lines(i: nodes.Instr, indent: str) -> list[str]:
             )
         case nodes.Assert(clause=c):
             return clause_lines(c, indent)
+        case nodes.ContractFailed(clause=c):
+            return [f"{indent}contract_failed #{c.id}"]
     raise AssertionError(i)
 
 

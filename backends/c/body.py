@@ -411,6 +411,9 @@ class BodyWriter:
                 self.while_loop(i)
             case nodes.Assert():
                 pass  # --contracts off: no code (under check, ir/contracts.py rewrote it)
+            case nodes.ContractFailed(clause=c):
+                self.flush()
+                self.line(f"aero_contract_failed({c.id});")
             case nodes.Break():
                 self.flush()
                 self.line("break;")

@@ -16,7 +16,7 @@ from aerolang.backends.c.literals import c_type, const_literal, zero_literal
 from aerolang.backends.c.names import mangle_all
 from aerolang.backends.c.operands import operands
 from aerolang.backends.templating import render
-from aerolang.ir import interface, nodes
+from aerolang.ir import contracts, interface, nodes
 from aerolang.ir.types import Pool
 from aerolang.ir.walk import instructions
 
@@ -77,10 +77,10 @@ def runtime_version() -> str:
     return found.group(1)
 
 
-def emit_module(module: nodes.Module, out_dir: Path) -> list[Path]:
+def emit_module(module: nodes.Module, out_dir: Path, check_contracts: bool = False) -> list[Path]:
     """Write <module>.h, <module>.c, <module>.interface.json and the runtime files into out_dir;
-    return their paths."""
-    header, source = generate(module)
+    return their paths. `check_contracts`: --contracts check (ir/contracts.py)."""
+    header, source = generate(module, check_contracts)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
     files = (
@@ -117,8 +117,11 @@ def interface_document(module: nodes.Module) -> dict:
     )
 
 
-def generate(module: nodes.Module) -> tuple[str, str]:
+def generate(module: nodes.Module, check_contracts: bool = False) -> tuple[str, str]:
     """The text of <module>.h and <module>.c."""
+    clauses = _clauses(module) if check_contracts else []
+    if check_contracts:
+        module = contracts.check_contracts(module)
     symbols = sym.build(module)
     comps = {c.name: c for c in module.components}
     ordered = dependency_order(module)
@@ -159,6 +162,13 @@ def generate(module: nodes.Module) -> tuple[str, str]:
         prototypes=prototypes,
         instances=instance_decls,
         module_init=symbols.init if module.instances else None,
+        contracts=[
+            text.comment(
+                f"{c.id}: {c.kind} at {Path(module.source_path).name}:{c.span.line}: {c.text}"
+            )
+            for c in clauses
+        ],
+        checked=check_contracts,
     )
     source = render(
         "c/templates/module.c.j2",
@@ -167,8 +177,21 @@ def generate(module: nodes.Module) -> tuple[str, str]:
         instances=instance_decls,
         functions=functions,
         public_api=PUBLIC_API,
+        checked=check_contracts,
     )
     return header, source
+
+
+def _clauses(module: nodes.Module) -> list[nodes.Clause]:
+    """Every clause of the module in id order, for the list in the header."""
+    found = []
+    for comp in module.components:
+        found += comp.clauses
+        for body in [*(p.body for p in comp.procs), *(lp.body for lp in comp.loops)]:
+            found += [i.clause for i in instructions(body) if isinstance(i, nodes.Assert)]
+        for p in comp.procs:
+            found += p.clauses
+    return sorted(found, key=lambda c: c.id)
 
 
 def dependency_order(module: nodes.Module) -> list[str]:
@@ -275,6 +298,8 @@ def _init(comp: nodes.Component, symbols: sym.ModuleSymbols, instantiated: set[s
         body.append(f"self->{sym.FAULT_FIELD} = 0;")
     if cs.empty:
         body.append(f"self->{sym.EMPTY_FIELD} = 0U;")
+    if any(p.name == contracts.INVARIANT for p in comp.procs):  # --contracts check
+        body.append(f"{cs.procs[contracts.INVARIANT].c_name}(self);")
     return Function(
         "PARAMs to their defaults, STATE and OUTPUT to their initial values",
         f"void {cs.init}({cs.c_type} *self)",
@@ -343,7 +368,11 @@ def _proc(
         f"PROC {proc.name}{generic}({shown}){arrow}",
         proc_signature(comp, proc, symbols),
         tuple(lines),
-        PUBLIC_API if (comp.name, proc.name) in called else None,
+        # the --contracts check PROCs are called from step() and init, and by an integrator who
+        # wants to check the INVARIANTs (ir/contracts.py)
+        PUBLIC_API
+        if (comp.name, proc.name) in called or proc.name in contracts.SYNTHESIZED
+        else None,
     )
 
 
@@ -388,6 +417,15 @@ def _loop(comp: nodes.Component, loop: nodes.Loop, symbols: sym.ModuleSymbols) -
 
 def _step(comp: nodes.Component, cs: sym.ComponentSymbols) -> Function:
     body = []
+    procs = {p.name: p for p in comp.procs}  # --contracts check: REQUIRE() before, ENSURE() after
+    if contracts.REQUIRE in procs:
+        body.append(f"{cs.procs[contracts.REQUIRE].c_name}(self);")
+    ensure = procs.get(contracts.ENSURE)
+    olds = [f"old_{k}" for k in range(len(ensure.params))] if ensure is not None else []
+    for local, param in zip(olds, ensure.params if ensure is not None else ()):
+        body.append(
+            f"const {c_type(param.type)} {local} = self->{cs.fields[param.name]}; /* OLD({text.comment(param.name)}) */"
+        )
     for loop in comp.loops:
         call = f"{cs.loops[loop.name]}(self);"
         if loop.every == 1:
@@ -396,6 +434,8 @@ def _step(comp: nodes.Component, cs: sym.ComponentSymbols) -> Function:
             body += [f"if ((self->{sym.TICK_FIELD} % {loop.every}U) == 0U) {{", INDENT + call, "}"]
     if cs.tick_period:
         body.append(f"self->{sym.TICK_FIELD} = (self->{sym.TICK_FIELD} + 1U) % {cs.tick_period}U;")
+    if ensure is not None:
+        body.append(f"{cs.procs[contracts.ENSURE].c_name}({', '.join(['self', *olds])});")
     return Function(
         "one base tick: every loop due at this tick, in order of increasing period",
         f"void {cs.step}({cs.c_type} *self)",

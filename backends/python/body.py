@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 from aerolang.backends.python import operators
 from aerolang.backends.python.operators import ATOM, Expr
+from aerolang.backends.python.text import string
 from aerolang.ir import nodes
 from aerolang.ir.passes.backend_support import PYTHON_MAX_BLOCK_DEPTH
 from aerolang.ir.walk import instructions
@@ -181,6 +182,9 @@ class BodyEmitter:
                 )
             case nodes.If():
                 return self.if_(instr, depth)
+            case nodes.ContractFailed(clause=c):
+                message = f"{c.kind} #{c.id} at {self.source}:{c.span.line}: {c.text}"
+                return [f"{pad}raise {self.p.need('ContractError')}({string(message)})"]
             case nodes.Break():
                 return self.simple(group, (), lambda ops: ["break"], depth)
             case nodes.For(var=var, start=a, stop=b, bounds_block=bounds, body=body):

@@ -16,7 +16,7 @@ from aerolang.backends.python.names import PYTHON_KEYWORDS, Scope, python_name
 from aerolang.backends.python.operators import Printer
 from aerolang.backends.python.text import comment, string
 from aerolang.backends.templating import render
-from aerolang.ir import interface, nodes, portable_math
+from aerolang.ir import contracts, interface, nodes, portable_math
 from aerolang.ir.passes.bounds import IndexRanges as Ranges
 from aerolang.ir.types import Bool, Float, Int, List, Pool
 from aerolang.ir.walk import instructions
@@ -29,8 +29,11 @@ GENERATED_NAMES = (
 TICK = "_tick"
 
 
-def emit_module(module: nodes.Module, out_dir: Path, exact: bool = False) -> list[Path]:
-    text = module_text(module, exact)
+def emit_module(
+    module: nodes.Module, out_dir: Path, exact: bool = False, check_contracts: bool = False
+) -> list[Path]:
+    """`check_contracts`: --contracts check (ir/contracts.py); off, clauses generate no code."""
+    text = module_text(contracts.check_contracts(module) if check_contracts else module, exact)
     path = Path(out_dir) / f"{module_file_stem(module.name)}.py"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_bytes(text.encode("utf-8"))
@@ -279,6 +282,8 @@ class ModuleEmitter:
             )
         if len(comp.loops) > 1:
             lines.append(f"self.{TICK} = 0  # base ticks elapsed, modulo {_period_lcm(comp)}")
+        if any(p.name == contracts.INVARIANT for p in comp.procs):  # --contracts check
+            lines.append(f"self.{names[contracts.INVARIANT]}()")
         return lines
 
     def container(self, comp: nodes.Component, f: nodes.Field, name: str) -> str:
@@ -389,15 +394,29 @@ class ModuleEmitter:
 
     def step(self, comp: nodes.Component) -> dict:
         loops = self.names[comp.name].loops
+        procs = {p.name: p for p in comp.procs}
+        checked = contracts.REQUIRE in procs or contracts.ENSURE in procs  # --contracts check
         if not comp.loops:
             return {"alias": None, "doc": "No LOOP: a step does nothing.", "body": []}
-        if len(comp.loops) == 1:  # one rate group: step() is the loop itself, no scheduler cost
+        if (
+            len(comp.loops) == 1 and not checked
+        ):  # one rate group: the loop itself, no scheduler cost
             return {"alias": loops[comp.loops[0].name], "doc": "", "body": []}
-        body = ["tick = self._tick"]
+        body = ["tick = self._tick"] if len(comp.loops) > 1 else []
+        names = self.names[comp.name]
+        if contracts.REQUIRE in procs:
+            body.append(f"self.{names[contracts.REQUIRE]}()")
+        ensure = procs.get(contracts.ENSURE)
+        olds = [f"old_{k}" for k in range(len(ensure.params))] if ensure is not None else []
+        for local, param in zip(olds, ensure.params if ensure is not None else ()):
+            body.append(f"{local} = self.{names[param.name]}  # OLD({param.name})")
         for loop in comp.loops:
             run = f"self.{loops[loop.name]}()"
             body += [run] if loop.every == 1 else [f"if tick % {loop.every} == 0:", f"    {run}"]
-        body.append(f"self.{TICK} = (tick + 1) % {_period_lcm(comp)}")
+        if len(comp.loops) > 1:
+            body.append(f"self.{TICK} = (tick + 1) % {_period_lcm(comp)}")
+        if ensure is not None:
+            body.append(f"self.{names[contracts.ENSURE]}({', '.join(olds)})")
         order = ", ".join(f"{loop.name} every {_nth(loop.every)}" for loop in comp.loops)
         assert comp.base_tick_seconds is not None  # a component with LOOPs has a base tick
         return {

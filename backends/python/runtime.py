@@ -24,6 +24,7 @@ from aerolang.ir.semantics import (
 __all__ = [
     "I32_MAX",
     "I32_MIN",
+    "ContractError",
     "List",
     "Pool",
     "PoolIndexError",
@@ -133,6 +134,11 @@ def floor(x: float) -> float:
 
 
 # --- POOL and LIST ----------------------------------------------------------------------------
+
+
+class ContractError(AssertionError):
+    """--contracts check: a REQUIRE, ENSURE, INVARIANT or ASSERT does not hold (the message names
+    it: kind, id, source line and the condition as written)."""
 
 
 class PoolIndexError(IndexError):
