@@ -197,18 +197,18 @@ def _clauses(module: nodes.Module) -> list[nodes.Clause]:
 def dependency_order(module: nodes.Module) -> list[str]:
     """Components with every sub-instance's type before the struct that contains it."""
     comps = {c.name: c for c in module.components}
-    done: list[str] = []
+    done: dict[str, None] = {}  # ordered, and a set for the test below
 
     def visit(name: str) -> None:
         if name in done:
             return
         for inst in comps[name].instances:
             visit(inst.component)
-        done.append(name)
+        done[name] = None
 
     for c in module.components:
         visit(c.name)
-    return done
+    return list(done)
 
 
 def component_struct(
@@ -317,20 +317,7 @@ def _locals(
             names.append(i.local.name)
         elif isinstance(i, nodes.For):
             names.append(i.var.name)
-    return mangle_all(names, _global_names(symbols))
-
-
-def _global_names(symbols: sym.ModuleSymbols) -> set[str]:
-    names = {symbols.name, symbols.init} | {i.c_name for i in symbols.instances.values()}
-    for cs in symbols.components.values():
-        names |= {
-            cs.c_type,
-            cs.init,
-            cs.step,
-            *cs.loops.values(),
-            *(p.c_name for p in cs.procs.values()),
-        }
-    return names
+    return mangle_all(names, symbols.global_names)
 
 
 def proc_signature(comp: nodes.Component, proc: nodes.Proc, symbols: sym.ModuleSymbols) -> str:

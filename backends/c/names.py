@@ -319,7 +319,7 @@ def mangle_all(
     """A collision-free C spelling for each distinct source name of one scope; `outer` holds
     the names already used there (generated globals, the scope's other names)."""
     sources = set(names)
-    taken = set(outer)
+    taken: set[str] = set()  # besides `outer`, which is not copied: it may hold every global
     result: dict[str, str] = {}
     for name in dict.fromkeys(names):
         candidate = "user" + name if name.startswith("_") else name
@@ -328,6 +328,7 @@ def mangle_all(
         while (
             is_reserved(candidate, member)
             or candidate in taken
+            or candidate in outer
             or (candidate != name and candidate in sources)
         ):
             candidate += "_"

@@ -94,6 +94,7 @@ class ModuleSymbols:
     consts: dict[str, nodes.Const]
     components: dict[str, ComponentSymbols]
     instances: dict[str, InstanceSymbol]  # module-level INSTANCEs
+    global_names: frozenset[str]  # every C name above with external linkage or file scope
 
 
 def has_checked_access(comp: nodes.Component, body: nodes.Block) -> bool:
@@ -208,6 +209,7 @@ def build(module: nodes.Module) -> ModuleSymbols:
         {c.name: c.value for c in module.consts},
         components,
         instances,
+        frozenset(owners),
     )
 
 
@@ -221,6 +223,7 @@ class _Effects:
 
     def __init__(self, module: nodes.Module):
         self.comps = {c.name: c for c in module.components}
+        self.procs = {(c.name, p.name): p for c in module.components for p in c.procs}
         self.memo: dict[tuple[str, str], tuple[bool, bool]] = {}
 
     def of(self, comp_name: str, proc_name: str) -> tuple[bool, bool]:
@@ -229,7 +232,7 @@ class _Effects:
             return self.memo[key]
         self.memo[key] = (True, True)  # a cycle (rejected for C by the checker) stays conservative
         comp = self.comps[comp_name]
-        proc = next(p for p in comp.procs if p.name == proc_name)
+        proc = self.procs[key]
         uses = writes = has_checked_access(comp, proc.body)
         for i in instructions(proc.body):
             uses |= any(isinstance(op, nodes.FieldRef) for op in operands(i))

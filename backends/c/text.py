@@ -11,6 +11,8 @@ def comment(text: str) -> str:
     """`text` inside `/* ... */` on one line: printable characters stay, the pairs above are
     broken up, and a backslash (which could splice lines) and every unprintable character (line
     breaks of every kind, NUL, ESC, bidirectional controls) are spelled `\\xNN` or `\\uNNNN`."""
+    if text.isprintable() and "\\" not in text and not any(p in text for p in _PAIRS):
+        return text
     out = []
     for ch in text:
         if ch == "\\" or not ch.isprintable():

@@ -15,6 +15,8 @@ def comment(text: str) -> str:
     backslash, a double quote and every other character (line breaks of every kind: LF, CR,
     VT, FF, NEL, U+2028/9; NUL; ESC; bidirectional controls) become Python escapes, so the
     line cannot end early and a docstring's value is the text itself."""
+    if text.isprintable() and "\\" not in text and '"' not in text:
+        return text
     out = []
     for ch in text:
         if ch == "\\":

@@ -7,6 +7,7 @@ at run time by the backends."""
 from dataclasses import dataclass
 
 from aerolang.ir import nodes
+from aerolang.ir.passes.embedded import embedded_reach
 from aerolang.ir.semantics import I32_MAX, I32_MIN
 from aerolang.ir.types import Int, Pool
 from aerolang.ir.walk import bodies, nested_blocks
@@ -225,11 +226,15 @@ class IndexRanges:
 
 def check(module: nodes.Module, diags: Diagnostics) -> None:
     consts = {c.name: c.value for c in module.consts}
+    reach = embedded_reach(module)  # PROCs of other components that embedded code calls
     for comp in module.components:
         ranges = IndexRanges(comp, consts)
-        for _, body in bodies(comp):
-            ranges.enter(body)
-            _walk(body, ranges, comp.embedded, diags)
+        for proc in comp.procs:
+            ranges.enter(proc.body)
+            _walk(proc.body, ranges, comp.embedded or (comp.name, proc.name) in reach, diags)
+        for loop in comp.loops:
+            ranges.enter(loop.body)
+            _walk(loop.body, ranges, comp.embedded, diags)
 
 
 def _walk(block: nodes.Block, ranges: IndexRanges, embedded: bool, diags: Diagnostics) -> None:

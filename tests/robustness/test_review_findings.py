@@ -226,3 +226,150 @@ def test_a_conversion_factor_beyond_binary64_is_infinite(tmp_path, target):
     ref.write(obj, "x", 2.0)
     ref.step(obj)
     assert ref.read(obj, ("y",)) == float("inf")
+
+
+# --- finding 14: static memory ------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "fields, ok",
+    [
+        ("  STATE a: POOL<F64, 2147483647>\n", False),
+        ("  STATE a: POOL<F64, 2097152>\n", True),  # exactly 16 MiB
+        ("  STATE a: POOL<F64, 2097152>\n  STATE b: BOOL = FALSE\n", False),
+        ("  STATE a: POOL<F32, 4194304>\n  INSTANCE s: Small()\n", False),
+    ],
+)
+def test_a_component_may_have_16_mib_of_static_memory(fields, ok):
+    source = (
+        f"@EMBEDDED\nMODULE t\nCOMPONENT Small\n  STATE x: I32 = 0\nEND\nCOMPONENT C\n{fields}END\n"
+    )
+    assert errors(source, "c") == ([] if ok else [("E0304", 6)])
+
+
+# --- finding 16: @EMBEDDED reaches through sub-instances ------------------------------------------
+
+REACHED = """MODULE t
+COMPONENT Helper
+  STATE buf: POOL<F32, 4>
+  PROC spin(n: I32) -> F32
+    LET i: I32 = 0
+    WHILE i < n
+      i = i + 1
+    END
+    RETURN deeper(n)
+  END
+  PROC deeper(n: I32) -> F32
+    FOR j IN 0..n
+    END
+    RETURN buf[n] + again(n)
+  END
+  PROC again(n: I32) -> F32
+    RETURN again(n - 1)
+  END
+  PROC unused(n: I32) -> F32
+    LET i: I32 = 0
+    WHILE i < n
+      i = i + 1
+    END
+    RETURN 0.0
+  END
+END
+COMPONENT Logs
+  STATE log: LIST<F32>
+END
+COMPONENT Holder
+  INSTANCE logs: Logs()
+END
+@EMBEDDED
+COMPONENT Ctl
+  INPUT k: I32
+  OUTPUT y: F32 = 0
+  INSTANCE h: Helper()
+  INSTANCE held: Holder()
+  LOOP l PERIOD 10[ms]
+    y = h.spin(k)
+  END
+END
+"""
+
+
+def test_embedded_rules_reach_the_procs_of_sub_instances_it_calls():
+    """Was accepted: an @EMBEDDED component called a sub-instance's PROC with WHILE and
+    recursion. Everything reachable is checked; `unused`, which nothing embedded calls, is not."""
+    found = errors(REACHED)
+    assert found == [
+        ("E0303", 6),  # WHILE in spin
+        ("E0303", 12),  # FOR j IN 0..n in deeper
+        ("E0304", 14),  # buf[n] in deeper
+        ("E0301", 17),  # again calls itself
+        ("E0300", 38),  # held contains a LIST, two levels down
+    ], found
+    message = next(
+        d.message
+        for d in compile_source(REACHED.encode(), "t.aero").diagnostics.items
+        if d.span.line == 6
+    )
+    assert "PROC Helper.spin, called from @EMBEDDED Ctl" in message
+
+
+# --- finding 10: passes linear in the program ---------------------------------------------------
+
+
+def _chain_of_procs(n: int) -> str:
+    lines = ["MODULE t", "COMPONENT C", "  OUTPUT y: F32 = 0"]
+    for i in range(n):
+        call = f"p{i + 1}(x) + 1.0" if i < n - 1 else "x"
+        lines += [f"  PROC p{i}(x: F32) -> F32", f"    RETURN {call}", "  END"]
+    return "\n".join([*lines, "  LOOP l PERIOD 1[s]", "    y = p0(y)", "  END", "END", ""])
+
+
+def _nested_instances(n: int) -> str:
+    lines = ["MODULE t", "COMPONENT A0", "  OUTPUT y: F32 = 0", "END"]
+    for i in range(1, n):
+        lines += [f"COMPONENT A{i}", f"  INSTANCE s: A{i - 1}()", "  OUTPUT y: F32 = 0", "END"]
+    return "\n".join(lines) + "\n"
+
+
+def _many_components(n: int) -> str:
+    comp = "COMPONENT C{i}\n  INPUT x: F32\n  OUTPUT y: F32 = 0\n  LOOP l PERIOD 1[s]\n    y = x * 2.0\n  END\nEND\n"
+    return "MODULE t\n" + "".join(comp.format(i=i) for i in range(n))
+
+
+@pytest.mark.parametrize(
+    "source",
+    [_chain_of_procs(5000), _nested_instances(3000), _many_components(5000)],
+    ids=["5000 chained PROC calls", "3000 nested sub-instances", "5000 components"],
+)
+def test_large_programs_compile_to_c_without_a_quadratic_pass(tmp_path, source):
+    """Were over 60 s, 14 s and 40 s (recursion's cycle search from every PROC, containment from
+    every component, the C backend's global names rebuilt for every body); a few seconds now
+    (docs/robustness.md). A hang guard, not a timing: 300 s on a loaded machine."""
+    path = tmp_path / "big.aero"
+    path.write_text(source)
+    done = subprocess.run(
+        [sys.executable, "-m", "aerolang.cli", str(path), "--target", "c", "-o", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+
+
+def test_cycles_are_still_found_with_tarjan():
+    source = (
+        "@EMBEDDED\nMODULE t\nCOMPONENT C\n"
+        "  PROC f(n: I32) -> I32\n    RETURN g(n) + h(n)\n  END\n"
+        "  PROC g(n: I32) -> I32\n    RETURN f(n)\n  END\n"
+        "  PROC h(n: I32) -> I32\n    RETURN h(n) + k(n)\n  END\n"
+        "  PROC k(n: I32) -> I32\n    RETURN n\n  END\nEND\n"
+        "COMPONENT A\n  INSTANCE b: B()\nEND\nCOMPONENT B\n  INSTANCE a: A()\nEND\n"
+    )
+    result = compile_source(source.encode(), "t.aero")
+    shown = sorted(d.message for d in result.diagnostics.items if d.code == "E0301")
+    assert shown == [
+        "component A contains itself: A -> B -> A",
+        "component B contains itself: B -> A -> B",
+        "recursion in @EMBEDDED code: C.f -> C.g -> C.f",
+        "recursion in @EMBEDDED code: C.h -> C.h",
+    ]
