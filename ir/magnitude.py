@@ -4,8 +4,9 @@ ft = 2^-2 * 3 * 5^-4 * 127 (0.3048), deg = pi * 2^-2 * 3^-2 * 5^-1 (pi/180); a s
 scale stays exact (2^(1/2)). Equality is exact; only `value()` rounds, once, to binary64.
 """
 
+import math
 from dataclasses import dataclass
-from decimal import Decimal, localcontext
+from decimal import Context, Decimal, localcontext
 from fractions import Fraction
 from functools import cache
 from math import gcd, isqrt
@@ -63,6 +64,10 @@ class Magnitude:
     @property
     def is_one(self) -> bool:
         return not self.factors
+
+    def decades(self) -> float:
+        """log10 of the scale, from the factors (the exact value may have a million digits)."""
+        return sum(float(e) * math.log10(math.pi if b == PI else b) for b, e in self.factors)
 
     @property
     def rational(self) -> Fraction | None:
@@ -136,8 +141,17 @@ def _exp(e: Fraction) -> str:
     return str(e.numerator) if e.denominator == 1 else f"({e.numerator}/{e.denominator})"
 
 
+# A scale with more digits than this is shown to 17 significant digits (`1e300` to the power
+# 1000 has 300,001; Python refuses to print an int of more than 4,300).
+_MAX_EXACT_DIGITS = 1000
+
+
 def _decimal_or_int(value: Fraction) -> str:
-    """A terminating decimal when the denominator is 2^a*5^b, else `n/d`."""
+    """A terminating decimal when the denominator is 2^a*5^b, else `n/d`; beyond
+    _MAX_EXACT_DIGITS digits, `3.3333333333333333e+299999`."""
+    if max(value.numerator.bit_length(), value.denominator.bit_length()) > _MAX_EXACT_DIGITS * 3.33:
+        quotient = Context(prec=17).divide(Decimal(value.numerator), Decimal(value.denominator))
+        return format(quotient, "e")
     d = value.denominator
     for p in (2, 5):
         while d % p == 0:

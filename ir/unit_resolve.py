@@ -11,6 +11,8 @@ from aerolang.ir.units import ONE, Unit
 from aerolang.diagnostics import Diagnostics, help_, note
 from aerolang.source import Span
 
+MAX_SCALE_DECADES = 1000
+
 
 @dataclass(slots=True)
 class UnitScope:
@@ -45,8 +47,20 @@ class UnitScope:
         allow_scale: bool = False,
     ) -> Unit | None:
         """The unit, or None after reporting why not. Numbers other than 1 are scale factors, allowed
-        only in a UNIT declaration (`UNIT mil = 0.0000254 * m`, and as an extension `1852/3600 * m/s`)."""
-        return self._resolve(expr, diags, unit_vars, allow_scale)
+        only in a UNIT declaration (`UNIT mil = 0.0000254 * m`, and as an extension `1852/3600 * m/s`).
+        A scale beyond 10^±MAX_SCALE_DECADES is refused: no quantity needs it, its exact value
+        (`(1e300 * m)^1000`) has too many digits to convert with, and binary64 holds neither it nor
+        a conversion by it."""
+        unit = self._resolve(expr, diags, unit_vars, allow_scale)
+        if unit is not None and abs(decades := unit.scale.decades()) > MAX_SCALE_DECADES:
+            diags.error(
+                "E0107",
+                f"the scale of this unit is about 10^{decades:.0f}, beyond 10^±{MAX_SCALE_DECADES}",
+                expr.span,
+                help_("use a unit of a reasonable size: a real quantity's scale is far smaller"),
+            )
+            return None
+        return unit
 
     def _resolve(self, expr, diags, unit_vars, allow_scale) -> Unit | None:
         match expr:

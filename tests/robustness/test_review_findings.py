@@ -204,23 +204,33 @@ def test_names_like_the_header_guard_build(tmp_path, decls):
 
 HUGE_UNITS = """MODULE t
 UNIT big = 1e300*m
-CONST X: F64@m^1000 = 1.0[big^1000] TO m^1000
+CONST X: F64@m^{n} = 1.0[big^{n}] TO m^{n}
 COMPONENT B
-  INPUT x: F64@big^1000
-  OUTPUT y: F64@m^1000 = 0
+  INPUT x: F64@big^{n}
+  OUTPUT y: F64@m^{n} = 0
   LOOP l PERIOD 1[s]
-    y = x TO m^1000
+    y = x TO m^{n}
   END
 END
 """
 
 
 @pytest.mark.parametrize("target", ["py", "c"])
+def test_a_unit_scale_beyond_10_to_the_1000_is_a_diagnostic(tmp_path, target):
+    """Was OverflowError (exit 3): (1e300 m)^1000 has a scale of 300,001 digits."""
+    source = HUGE_UNITS.format(n=1000)
+    done = cli(tmp_path, source, "--target", target, "-o", str(tmp_path / "out"))
+    assert done.returncode == 1 and "about 10^300000" in done.stderr, done.stderr
+    assert errors(source, target) == [("E0107", 3), ("E0107", 5)]
+
+
+@pytest.mark.parametrize("target", ["py", "c"])
 def test_a_conversion_factor_beyond_binary64_is_infinite(tmp_path, target):
-    """Was OverflowError (exit 3): the factor (1e300)^1000 rounds to inf, as IEEE rounds it."""
-    done = cli(tmp_path, HUGE_UNITS, "--target", target, "-o", str(tmp_path / "out"))
+    """(1e300 m)^2 TO m^2 multiplies by 1e600, which rounds to inf (as IEEE rounds it)."""
+    source = HUGE_UNITS.format(n=2)
+    done = cli(tmp_path, source, "--target", target, "-o", str(tmp_path / "out"))
     assert done.returncode == 0, done.stderr
-    module = compile_source(HUGE_UNITS.encode(), "t.aero", target).module
+    module = compile_source(source.encode(), "t.aero", target).module
     ref = InterpreterEngine(module)
     obj = ref.new("B")
     ref.write(obj, "x", 2.0)
