@@ -131,10 +131,17 @@ def _compiled(path: Path, component: str | None, backend: str) -> Callable[[], o
             f"{path} has no component {component!r} (it has {', '.join(names) or 'none'})"
         )
     class_name = next(c for c in doc["components"] if c["name"] == component)["access"]["class"]
+    startup_errors: tuple[type[Exception], ...] = ()
     if backend == "qemu-m7":  # processor-in-the-loop (docs/timing.md)
-        from aerolang.timing.pil import controller_class
+        from aerolang.timing.pil import PilError, controller_class
 
-        cls = controller_class(module, component, doc, class_name)
+        startup_errors = (PilError,)
+        try:
+            cls = controller_class(module, component, doc, class_name)
+        except PilError as error:
+            raise ControllerInterfaceError(
+                f"cannot fly {component} of {path} on {backend}: {error}"
+            ) from None
     elif backend == "c":
         from aerolang.toolchain.loader import CLoadError, load_module
 
@@ -153,6 +160,10 @@ def _compiled(path: Path, component: str | None, backend: str) -> Callable[[], o
             return cls()
         except TypeError as error:  # a PARAM without default
             raise ControllerInterfaceError(f"cannot make {component} of {path}: {error}") from None
+        except startup_errors as error:  # qemu-m7: the guest would not build or start
+            raise ControllerInterfaceError(
+                f"cannot fly {component} of {path} on {backend}: {error}"
+            ) from None
 
     return make
 

@@ -23,7 +23,7 @@ from aerolang.backends.c import emit
 from aerolang.backends.c import symbols as c_symbols
 from aerolang.ir import nodes
 from aerolang.source import Span
-from aerolang.timing import annotations, costs, disasm, loops, paths, schedule
+from aerolang.timing import costs, disasm, library, loops, paths, schedule
 from aerolang.toolchain import cortexm
 
 CPUS = {"cortex-m3": "cortex-m3", "cortex-m4f": "cortex-m4", "cortex-m7": "cortex-m7"}
@@ -169,8 +169,8 @@ def analyze_module(
         bounds = loops.LoopBounds(
             c_file,
             loops.generated_loops(module, (work / "c" / c_file).read_text()),
-            loops.runtime_lines((work / "c" / annotations.RUNTIME_FILE).read_text()),
-            annotations.GCC_VERSION in gcc_version(),
+            loops.runtime_lines((work / "c" / library.RUNTIME_FILE).read_text()),
+            library.GCC_VERSION in gcc_version(),
         )
         syms = c_symbols.build(module)
         analysis = paths.Analysis(image, model, bounds)

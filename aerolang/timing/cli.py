@@ -94,6 +94,7 @@ def _run(args, data: bytes, clock: Fraction) -> int:
         _emit(diags, result, args.diagnostics)
         return 1
     module = result.module
+    assert module is not None  # no errors
     if not any(c.loops for c in module.components):
         print(f"{args.file}: no component with a LOOP: nothing to analyze", file=sys.stderr)
         return 0
@@ -126,6 +127,7 @@ def _run(args, data: bytes, clock: Fraction) -> int:
         if args.measure and not timing.refused:
             from aerolang.timing import disasm, measure
 
+            assert timing.elf is not None  # built, nothing refused
             image = disasm.read_image(timing.elf)
             for comp in timing.components:
                 for lp in comp.loops:

@@ -1,5 +1,5 @@
 """Where a machine loop's bound comes from: the IR's FOR bounds for the generated code, the
-shipped annotations for the runtime and the C library (aerolang.timing.annotations).
+shipped annotations for the runtime and the C library (aerolang.timing.library).
 
 The generated C writes each IR FOR as one `for (` line and each WHILE as one `while (` or
 `for (;;)` line, in the order of the IR walk, inside the function of its LOOP or PROC; the line
@@ -20,7 +20,7 @@ from aerolang.ir import nodes
 from aerolang.ir.passes.bounds import IndexRanges
 from aerolang.ir.walk import nested_blocks
 from aerolang.source import Span
-from aerolang.timing import annotations
+from aerolang.timing import library
 from aerolang.timing.paths import Bound, LoopInfo, Unbounded
 
 _LOOP_LINE = re.compile(r"^\s*(for|while) \(")
@@ -112,7 +112,7 @@ class LoopBounds:
 
     c_file: str  # `<module>.c`
     generated: dict[int, SourceLoop]
-    runtime: dict[int, annotations.RuntimeLoop]  # line of aero_math.c -> annotation
+    runtime: dict[int, library.RuntimeLoop]  # line of aero_math.c -> annotation
     library_ok: bool  # the toolchain is the one the library annotations were made for
 
     def __call__(self, info: LoopInfo) -> Bound:
@@ -122,31 +122,31 @@ class LoopBounds:
         unbounded = [g for g in gen if g.trip is None]
         if unbounded:
             raise Refusal(unbounded[0].what, unbounded[0].span, _where(info))
-        trips = [(g.trip, None) for g in gen if g.trip is not None]
+        trips: list[tuple[int, str | None]] = [(g.trip, None) for g in gen if g.trip is not None]
         for f, n in info.lines:
-            if f == annotations.RUNTIME_FILE and n in self.runtime:
+            if f == library.RUNTIME_FILE and n in self.runtime:
                 r = self.runtime[n]
                 trips.append(
                     (
                         r.trip,
-                        f"{annotations.RUNTIME_FILE} `{r.text}`: at most {r.trip} iterations ({r.why})",
+                        f"{library.RUNTIME_FILE} `{r.text}`: at most {r.trip} iterations ({r.why})",
                     )
                 )
         lib = [
             a
-            for a in annotations.LIBRARY_LOOPS
+            for a in library.LIBRARY_LOOPS
             if a.routine == info.symbol and (a.file, a.line) in info.lines
         ]
         if lib and not self.library_ok:
             raise Unbounded(
-                f"its annotation holds for {annotations.TOOLCHAIN} only, and this toolchain differs",
+                f"its annotation holds for {library.TOOLCHAIN} only, and this toolchain differs",
                 info.function.name,
                 info.header,
             )
         trips += [
             (
                 a.trip,
-                f"{a.routine} ({a.file}:{a.line}): at most {a.trip} iterations; {a.why} [{annotations.TOOLCHAIN}]",
+                f"{a.routine} ({a.file}:{a.line}): at most {a.trip} iterations; {a.why} [{library.TOOLCHAIN}]",
             )
             for a in lib
         ]
@@ -165,8 +165,8 @@ def _where(info: LoopInfo) -> str:
     return f"machine loop at {info.header.addr:#x} in {info.function.name}{line}"
 
 
-def runtime_lines(text: str) -> dict[int, annotations.RuntimeLoop]:
-    by_text = {r.text: r for r in annotations.RUNTIME_LOOPS}
+def runtime_lines(text: str) -> dict[int, library.RuntimeLoop]:
+    by_text = {r.text: r for r in library.RUNTIME_LOOPS}
     return {
         n: by_text[line.strip()]
         for n, line in enumerate(text.splitlines(), start=1)

@@ -105,9 +105,10 @@ def main_c(module: nodes.Module) -> str:
         obj = f"obj_{comp.name}"
         out.append(f"static {cs.c_type} {obj};")
         for k, v in enumerate(subject.inputs):
-            ctype = {Bool: "uint8_t", Int: "int32_t"}.get(type(v.type))
-            if ctype is None:
+            if isinstance(v.type, Float):
                 ctype = "uint32_t" if v.type.bits == 32 else "uint64_t"
+            else:
+                ctype = "uint8_t" if isinstance(v.type, Bool) else "int32_t"
             values = ", ".join(_literal(r[k], v.type) for r in rows)
             out.append(f"static const {ctype} in_{comp.name}_{k}[{len(rows)}] = {{{values}}};")
         for lp in comp.loops:

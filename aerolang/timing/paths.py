@@ -308,11 +308,11 @@ def _dominators(blocks: dict[int, Block], entry: int) -> dict[int, set[int]]:
     changed = True
     while changed:
         changed = False
-        for b in order[1:]:
-            ps = [dom[p] for p in preds[b]]
-            new = set.intersection(*ps) | {b} if ps else {b}
-            if new != dom[b]:
-                dom[b], changed = new, True
+        for n in order[1:]:
+            ps = [dom[p] for p in preds[n]]
+            new = set.intersection(*ps) | {n} if ps else {n}
+            if new != dom[n]:
+                dom[n], changed = new, True
     return dom
 
 
@@ -448,9 +448,9 @@ def _longest(
         worst_exit = max([*exits.values(), tail_exit])
         node_cost[header] = (trips[header] - 1) * iteration + worst_exit
         collapsed_succs[header] = [(t, 0) for t in exits]
-        for b in loops[header]:
-            if b != header and b not in owner:
-                owner[b] = header
+        for member in loops[header]:
+            if member != header and member not in owner:
+                owner[member] = header
     top = {rep(b) for b in blocks}
     dist, leaving = dag_longest(top, entry)
     ends = [

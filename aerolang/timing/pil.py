@@ -23,8 +23,10 @@ import select
 import struct
 import subprocess
 import tempfile
+from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
+from typing import IO
 
 from aerolang.backends.c import symbols as c_symbols
 from aerolang.ir import nodes
@@ -85,17 +87,28 @@ class PilError(RuntimeError):
     """The guest could not be built or started, or stopped answering."""
 
 
-def _fields(module: nodes.Module, comp: nodes.Component, kind: str) -> list[nodes.Field]:
-    out = [f for f in comp.fields if f.kind == kind]
-    for f in out:
+@dataclass(frozen=True, slots=True)
+class Signal:
+    """An INPUT or OUTPUT that crosses the link, in declaration order."""
+
+    name: str
+    type: Float | Int | Bool
+
+
+def _fields(module: nodes.Module, comp: nodes.Component, kind: str) -> list[Signal]:
+    out = []
+    for f in comp.fields:
+        if f.kind != kind:
+            continue
         if not isinstance(f.type, (Float, Int, Bool)):
             raise PilError(
-                f"{comp.name}.{f.name}: a {kind} of type {f.type} cannot cross the PIL link"
+                f"{comp.name}.{f.name}: {kind} of type {f.type}: only scalars cross the PIL link"
             )
+        out.append(Signal(f.name, f.type))
     return out
 
 
-def _size(t: nodes.Scalar) -> int:
+def _size(t: Float | Int | Bool) -> int:
     if isinstance(t, Bool):
         return 1
     if isinstance(t, Int):
@@ -103,7 +116,7 @@ def _size(t: nodes.Scalar) -> int:
     return t.bits // 8
 
 
-def _format(t: nodes.Scalar) -> str:
+def _format(t: Float | Int | Bool) -> str:
     if isinstance(t, Bool):
         return "<?"
     if isinstance(t, Int):
@@ -217,8 +230,9 @@ class Guest:
         self._err = b""
         atexit.register(self.close)
 
-    def _read(self, stream, n: int) -> bytes:
+    def _read(self, stream: IO[bytes] | None, n: int) -> bytes:
         data = b""
+        assert stream is not None  # the pipes of Popen
         fd = stream.fileno()
         while len(data) < n:
             ready, _, _ = select.select([fd], [], [], REPLY_TIMEOUT_S)
@@ -233,10 +247,10 @@ class Guest:
         return data
 
     def _stderr_tail(self) -> str:
+        err = self.proc.stderr
         try:
-            ready, _, _ = select.select([self.proc.stderr], [], [], 0.5)
-            if ready:
-                self._err += os.read(self.proc.stderr.fileno(), 65536)  # type: ignore[union-attr]
+            if err is not None and select.select([err.fileno()], [], [], 0.5)[0]:
+                self._err += os.read(err.fileno(), 65536)
         except (OSError, ValueError):
             pass
         return self._err.decode(errors="replace").strip()[-500:]

@@ -18,7 +18,7 @@ def gantt(figs: list[analyze.ComponentFigures], timing: analyze.ModuleTiming, ou
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    colours = plt.get_cmap("tab10").colors
+    colours = [f"C{k}" for k in range(10)]  # matplotlib's default colour cycle
     fig, axes = plt.subplots(
         2 * len(figs), 1, figsize=(11, 4.2 * len(figs)), squeeze=False,
         gridspec_kw={"height_ratios": [1.2, 1] * len(figs)},

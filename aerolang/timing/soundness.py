@@ -42,20 +42,23 @@ def rows_for(name: str, source: str, cpu: str) -> list[Row]:
         raise ValueError(
             f"{name} does not compile for C: {[d.code for d in result.diagnostics.items]}"
         )
+    module = result.module
+    assert module is not None
     with tempfile.TemporaryDirectory(prefix="aero-soundness-") as tmp:
         work = Path(tmp)
         timing = analyze.analyze_module(
-            result.module, cpu, Fraction(10**8), work=work, main_c=measure.main_c(result.module)
+            module, cpu, Fraction(10**8), work=work, main_c=measure.main_c(module)
         )
         if timing.refused:
             raise ValueError(
                 f"{name} on {cpu}: {[r.message + ': ' + r.detail for r in timing.refused]}"
             )
-        image = disasm.read_image(timing.elf)  # type: ignore[arg-type]
+        assert timing.elf is not None
+        image = disasm.read_image(timing.elf)
         rows = []
         for comp in timing.components:
             for lp in comp.loops:
-                got = measure.measure(timing.elf, image, lp.function, work)  # type: ignore[arg-type]
+                got = measure.measure(timing.elf, image, lp.function, work)
                 rows.append(
                     Row(
                         name,

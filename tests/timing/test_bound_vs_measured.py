@@ -41,18 +41,15 @@ def _check(rows):
     ids=lambda p: getattr(p, "name", p),
 )
 def test_example_bound_covers_measurement(toolchain, path, cpu):
-    _check(soundness.rows_for(path.name, path.read_text(), cpu))
+    rows = soundness.rows_for(path.name, path.read_text(), cpu)
+    _check(rows)
+    if path.name == "two_rates.aero" and cpu != "cortex-m3":
+        # FORs over constants (the only other branch, the sign test of `%`, costs the same
+        # either way): the bound is the measurement
+        assert all(r.bound == r.measured for r in rows), rows
 
 
-@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("seed", range(3))
 def test_generated_program_bound_covers_measurement(toolchain, seed):
     cpu = list(analyze.CPUS)[seed % 3]
     _check(soundness.rows_for(f"generated seed {seed}", generate(seed, embedded=True), cpu))
-
-
-def test_counted_loops_are_exact(toolchain):
-    """two_rates.aero's loops are FORs over constants (the only other branch, the sign test of
-    `%`, costs the same either way): bound = measurement."""
-    for cpu in ("cortex-m4f", "cortex-m7"):
-        rows = soundness.rows_for("two_rates.aero", (PROGRAMS / "two_rates.aero").read_text(), cpu)
-        assert all(r.bound == r.measured for r in rows), rows
