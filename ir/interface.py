@@ -129,9 +129,20 @@ def _signal(
         "bounds": bounds,
         "line": f.span.line,
     }
+    if _is_enum(element):
+        entry["enum"] = {
+            "name": element.name,
+            "module": element.module,
+            "members": list(element.members),  # the value of each is its index
+        }
     if spell is not None:
         entry["symbol"] = spell(comp, f)
     return entry
+
+
+def _is_enum(t: object) -> bool:
+    """An ENUM type (docs/language.md, "ENUM"): a name and its members, valued by index."""
+    return hasattr(t, "members") and hasattr(t, "name")
 
 
 # --- bounds from simple contract clauses ------------------------------------------------------
@@ -222,6 +233,8 @@ def _tighter(
 
 
 def _precision(t: Type) -> str:
+    if _is_enum(t):
+        return "ENUM"
     if isinstance(t, Float):
         return f"F{t.bits}"
     if isinstance(t, Int):
@@ -250,6 +263,8 @@ def _initial(f: nodes.Field, element: Type) -> Any:
 
 
 def _value(value: Fraction | int | bool | float, t: Type) -> Any:
+    if _is_enum(t):
+        return int(value)
     if isinstance(t, Bool):
         return bool(value)
     if isinstance(t, Int):

@@ -67,6 +67,12 @@ def _fmu(doc: dict, comp: dict, c_files: list[Path], tmp: Path, out_dir: Path) -
             f"COMPONENT {comp['name']}: PARAM {', '.join(missing)} has no default; an FMU "
             "parameter needs a start value (give the PARAM a default)"
         )
+    enums = [s["name"] for s in comp["signals"] if s["precision"] == "ENUM"]
+    if enums:
+        raise FmuError(
+            f"COMPONENT {comp['name']}: {', '.join(enums)} is an ENUM, which the FMU export does "
+            "not map yet (FMI Enumeration types); use an I32 at the boundary"
+        )
     token = _token(doc, comp)
     variables = _variables(comp)
     glue = render(

@@ -210,3 +210,24 @@ def test_simple_contract_clauses_give_bounds():
     assert b["w"] is None  # an OR is not a simple bound
     assert b["y"]["max"] == {"value": 2.0, "inclusive": True, "clause": "ENSURE at line 14"}
     assert b["y"]["min"]["value"] == -2.0
+
+
+def test_an_enum_field_is_described_by_its_members():
+    """ENUM (docs/language.md) types are duck-typed here: a name, its module and its members."""
+    import dataclasses
+
+    @dataclasses.dataclass(frozen=True)
+    class Mode:
+        module: str
+        name: str
+        members: tuple
+
+    module = _module(b"MODULE e\nCOMPONENT C\n  STATE mode: I32 = 2\nEND\n")
+    comp = module.components[0]
+    field = dataclasses.replace(comp.fields[0], type=Mode("e", "Mode", ("OFF", "ON", "FAULT")))
+    module = dataclasses.replace(module, components=(dataclasses.replace(comp, fields=(field,)),))
+    doc = interface.document(module)
+    jsonschema.validate(doc, SCHEMA)
+    (signal,) = doc["components"][0]["signals"]
+    assert (signal["precision"], signal["unit"], signal["initial"]) == ("ENUM", None, 2)
+    assert signal["enum"] == {"name": "Mode", "module": "e", "members": ["OFF", "ON", "FAULT"]}
