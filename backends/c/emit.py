@@ -184,7 +184,7 @@ def generate(module: nodes.Module, check_contracts: bool = False) -> tuple[str, 
 
 def _clauses(module: nodes.Module) -> list[nodes.Clause]:
     """Every clause of the module in id order, for the list in the header."""
-    found = []
+    found: list[nodes.Clause] = []
     for comp in module.components:
         found += comp.clauses
         for body in [*(p.body for p in comp.procs), *(lp.body for lp in comp.loops)]:
