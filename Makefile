@@ -67,6 +67,8 @@ fuzz: install toolchain ## long campaigns: random programs, front-end fuzzing, 1
 # Pint is a benchmark-only dependency (the runtime-units comparison of the Python backend).
 bench: install toolchain ## speed figures and goals, written to docs/bench-*.md
 	$(PY) -m pip install -q -e '.[bench]'
+	@command -v frama-c >/dev/null || (apt-get update -qq && DEBIAN_FRONTEND=noninteractive \
+	  apt-get install -y -qq --no-install-recommends frama-c-base >/dev/null) # bench_verify's peer
 	$(PY) -m aerolang.bench
 
 # Cortex-M code size and worst-case stack of every example's generated C

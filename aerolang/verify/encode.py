@@ -57,6 +57,7 @@ class Frame:
     locals: dict[str, z3.ExprRef] = field(default_factory=dict)
     temps: dict[int, z3.ExprRef] = field(default_factory=dict)
     returned: z3.BoolRef = field(default_factory=lambda: z3.BoolVal(False))
+    broken: z3.BoolRef = field(default_factory=lambda: z3.BoolVal(False))  # a BREAK of the FOR
     result: z3.ExprRef | None = None
     old: dict | None = None  # OLD(x) values, in a component's ENSURE
     in_clause: Target | None = None  # a clause's condition: index checks make it false instead
@@ -213,7 +214,7 @@ def _not(term):
 
 def _active(guard, frame: Frame):
     """Where an assignment takes effect: on the path, and not after a RETURN."""
-    return sem.conj(guard, _not(frame.returned))
+    return sem.conj(guard, _not(frame.returned), _not(frame.broken))
 
 
 def _init_term(f: nodes.Field) -> z3.ExprRef:
@@ -366,9 +367,13 @@ class _Run:
                     raise Unsupported(
                         f"the FOR at line {i.span.line} runs more than {MAX_UNROLLED_ITERATIONS} times"
                     )
+                outer, frame.broken = frame.broken, z3.BoolVal(False)
                 for k in range(lo, hi):
                     frame.locals[v.name] = z3.BitVecVal(k, 32)
                     self.block(body, frame, guard)
+                frame.broken = outer
+            case nodes.Break():
+                frame.broken = sem.disj(frame.broken, _active(guard, frame))
             case nodes.While():
                 raise Unsupported(f"the WHILE at line {i.span.line} (unbounded)")
             case nodes.Return(value=v):

@@ -95,7 +95,7 @@ class Engine:
         for index in tiers:
             budget = time.perf_counter() + INFERENCE_SHARE * max(self.limits.remaining(), 0)
             known = [c.term(s0) for c in lemmas]
-            lemmas += self._houdini(all_tiers[index], [*base, *known], s0, s1, budget)
+            lemmas += _tightest(self._houdini(all_tiers[index], [*base, *known], s0, s1, budget))
         self.lemmas = [(c.text, c.term) for c in lemmas]
         self.lemma_seconds += time.perf_counter() - start
 
@@ -417,6 +417,21 @@ class Candidate:
         if self.kind == "finite":
             return math.isfinite(value)
         return value >= self.bound if self.kind == "ge" else value <= self.bound
+
+
+def _tightest(found: list[Candidate]) -> list[Candidate]:
+    """One bound per side of each field: a looser proved bound adds nothing to a tighter one."""
+    best: dict = {}
+    for c in found:
+        side = (c.key, c.kind)
+        keep = best.get(side)
+        if (
+            keep is None
+            or (c.kind == "ge" and c.bound > keep.bound)
+            or (c.kind == "le" and c.bound < keep.bound)
+        ):
+            best[side] = c
+    return list(best.values())
 
 
 def _field(inst, key):

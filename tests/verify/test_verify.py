@@ -206,3 +206,29 @@ def test_two_solvers_give_the_same_verdicts():
         assert verdicts(program, solver="z3", replay=False) == verdicts(
             program, solver="bitwuzla", replay=False
         )
+
+
+BREAKS = """MODULE br
+COMPONENT C
+  INPUT u: I32
+  OUTPUT n: I32 = 0
+  REQUIRE u >= 0 AND u < 100
+  ENSURE n <= 5
+  ENSURE n <= 4
+  LOOP l PERIOD 1[s]
+    n = 0
+    FOR i IN 0..10
+      IF i >= u OR i >= 5
+        BREAK
+      END
+      n = n + 1
+    END
+  END
+END
+"""
+
+
+def test_break_leaves_the_unrolled_for():
+    v = by_line(BREAKS)
+    assert v[6].status == "proved"
+    assert v[7].status == "violated" and v[7].inputs[0]["u"] >= 5
