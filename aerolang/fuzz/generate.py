@@ -313,7 +313,9 @@ class ProgramGenerator:
                 info.rings.append((ring, pool.size))
                 out.append(f"  STATE {ring}: I32 = {rng.randrange(pool.size)}")
         for sub in earlier:
-            if self.chance(0.6):
+            # The @EMBEDDED rules reach the PROCs an embedded component calls (docs/language.md):
+            # a component that is not embedded may loop without bounds, so it is not a sub here.
+            if self.chance(0.6) and (sub.embedded or not info.embedded):
                 sub_name = self.fresh("sub")
                 args = self.instance_args(sub)
                 out.append(f"  INSTANCE {sub_name}: {sub.name}({', '.join(args)})")

@@ -156,7 +156,12 @@ class ModuleEmitter:
         for sub in ref.path:
             parts.append(self.names[owner.name][sub])
             owner = self.components[next(i.component for i in owner.instances if i.name == sub)]
-        parts.append(self.names[owner.name][ref.name])
+        # An I32 or BOOL behind a boundary property is read and written through its slot: what
+        # the generated code stores is always in range, and the step pays no property call.
+        direct = self.boundary_properties(owner).get(ref.name) in ("i32_field", "bool_field")
+        parts.append(
+            self.stored_binary32(owner)[ref.name] if direct else self.names[owner.name][ref.name]
+        )
         return ".".join(parts)
 
     def proc_path(self, comp: nodes.Component, call: nodes.ProcCall) -> str:
@@ -173,6 +178,7 @@ class ModuleEmitter:
     def component(self, comp: nodes.Component) -> dict:
         names = self.names[comp.name]
         stored = self.stored_binary32(comp)
+        kinds = self.boundary_properties(comp)
         members = [stored.get(f.name, names[f.name]) for f in comp.fields] + [
             names[i.name] for i in comp.instances
         ]
@@ -184,7 +190,7 @@ class ModuleEmitter:
             "interface": self.interface_lines(comp),
             "slots": _slots(members),
             "properties": [
-                f'{names[f.name]} = {self.need("binary32_field")}("{stored[f.name]}")  # '
+                f'{names[f.name]} = {self.need(kinds[f.name])}("{stored[f.name]}")  # '
                 + comment(f"{f.kind} {f.written}")
                 for f in comp.fields
                 if f.name in stored
@@ -218,17 +224,30 @@ class ModuleEmitter:
         loops = {f"loop {name}": method for name, method in names.loops.items()}
         return {"class": names.class_name, "step": "step", **loops}
 
+    def boundary_properties(self, comp: nodes.Component) -> dict[str, str]:
+        """The PARAMs and INPUTs the environment writes that are properties, with the runtime's
+        property for each: under --exact an F32 one stores the value rounded to binary32 (as C
+        stores a float); in both modes an I32 or BOOL one refuses what C's field cannot hold,
+        as the cffi loader does (docs/python-backend.md)."""
+        kinds = {}
+        for f in comp.fields:
+            if f.kind not in ("PARAM", "INPUT"):
+                continue
+            if isinstance(f.type, Float) and f.type.bits == 32 and self.exact:
+                kinds[f.name] = "binary32_field"
+            elif isinstance(f.type, Int):
+                kinds[f.name] = "i32_field"
+            elif isinstance(f.type, Bool):
+                kinds[f.name] = "bool_field"
+        return kinds
+
     def stored_binary32(self, comp: nodes.Component) -> dict[str, str]:
-        """Under --exact, an F32 PARAM or INPUT, which the environment writes, is a property that
-        stores the value rounded to binary32 (as C stores a float) in a slot of its own."""
-        if not self.exact:
-            return {}
+        """Each field behind a property (`boundary_properties`) and the slot that holds it."""
         if comp.name not in self._stored:
             names = self.names[comp.name]
             self._stored[comp.name] = {
-                f.name: names.scope.fresh(f"_{names[f.name]}")
-                for f in comp.fields
-                if f.kind in ("PARAM", "INPUT") and isinstance(f.type, Float) and f.type.bits == 32
+                name: names.scope.fresh(f"_{names[name]}")
+                for name in self.boundary_properties(comp)
             }
         return self._stored[comp.name]
 

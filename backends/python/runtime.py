@@ -9,7 +9,7 @@ constant evaluator and generated code cannot disagree.
 
 import math
 import struct
-from operator import attrgetter
+from operator import attrgetter, index
 
 from aerolang.ir.semantics import (
     I32_MAX,
@@ -33,6 +33,7 @@ __all__ = [
     "atan",
     "atan2",
     "binary32_field",
+    "bool_field",
     "cos",
     "exp",
     "f32",
@@ -41,6 +42,7 @@ __all__ = [
     "floor_div_i32",
     "floor_mod_i32",
     "hypot",
+    "i32_field",
     "i32_from_float",
     "inf",
     "isfinite",
@@ -78,6 +80,32 @@ def binary32_field(slot: str) -> property:
 
     def store(obj, value: float) -> None:
         setattr(obj, slot, f32(value))
+
+    return property(attrgetter(slot), store)
+
+
+def i32_field(slot: str) -> property:
+    """An I32 PARAM or INPUT: the environment may store what a C int32_t holds, nothing else, as
+    the cffi loader's field refuses it (TypeError for a float, OverflowError beyond the range);
+    reading it is a C-level attribute fetch, and the generated code reads the slot itself."""
+
+    def store(obj, value) -> None:
+        number = index(value)  # TypeError for 1.5, as cffi gives
+        if not -(2**31) <= number < 2**31:
+            raise OverflowError(f"integer {number} does not fit I32")
+        setattr(obj, slot, number)
+
+    return property(attrgetter(slot), store)
+
+
+def bool_field(slot: str) -> property:
+    """A BOOL PARAM or INPUT: True, False, 1 or 0 (stored as a bool), as cffi's `bool` field."""
+
+    def store(obj, value) -> None:
+        number = index(value)
+        if number not in (0, 1):
+            raise OverflowError(f"integer {number} does not fit BOOL")
+        setattr(obj, slot, number == 1)
 
     return property(attrgetter(slot), store)
 

@@ -383,3 +383,48 @@ def test_cycles_are_still_found_with_tarjan():
         "recursion in @EMBEDDED code: C.f -> C.g -> C.f",
         "recursion in @EMBEDDED code: C.h -> C.h",
     ]
+
+
+# --- finding 15: I32 and BOOL values at the Python boundary ---------------------------------------
+
+BOUNDARY = """MODULE t
+COMPONENT C
+  PARAM n: I32 = 3
+  INPUT k: I32
+  INPUT go: BOOL
+  OUTPUT y: I32 = 0
+  LOOP l PERIOD 1[s]
+    IF go
+      y = y + k * n
+    END
+  END
+END
+"""
+
+
+@pytest.mark.parametrize("engine", ["py", "py --exact", "c-O0"])
+def test_i32_and_bool_inputs_refuse_what_c_cannot_hold(tmp_path, engine):
+    """Was: the Python backend took 2**40, 1.5 or 5 into an I32 or BOOL INPUT; cffi refuses them.
+    Both now accept the same values and refuse the others with the same exception."""
+    module = compile_source(BOUNDARY.encode(), "t.aero", "c").module
+    if engine == "c-O0":
+        c = c_engine(module, "-O0", tmp_path)
+        obj = c.new("C")
+    else:
+        obj = python_object(module, tmp_path, engine.endswith("--exact"))
+    for name, value, error in [
+        ("k", 2**40, OverflowError),
+        ("k", 2**31, OverflowError),
+        ("k", 1.5, TypeError),
+        ("k", "1", TypeError),
+        ("go", 5, OverflowError),
+        ("go", 0.5, TypeError),
+    ]:
+        with pytest.raises(error):
+            setattr(obj, name, value)
+    for name, value in [("k", -(2**31)), ("k", 2**31 - 1), ("k", True), ("go", 1), ("go", True)]:
+        setattr(obj, name, value)
+        assert getattr(obj, name) == value
+    obj.k, obj.go = 7, True
+    obj.step()
+    assert obj.y == 21 and obj.go is True

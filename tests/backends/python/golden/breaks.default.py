@@ -5,7 +5,7 @@
 
 from typing import ClassVar
 
-from aerolang.backends.python.runtime import Pool, wrap_i32
+from aerolang.backends.python.runtime import Pool, i32_field, wrap_i32
 
 
 class Search:
@@ -200,7 +200,9 @@ class Search:
         'instances': [],
     }
 
-    __slots__ = ("depth", "first_square", "inner_runs", "level", "limit", "spins", "table")
+    __slots__ = ("_limit", "depth", "first_square", "inner_runs", "level", "spins", "table")
+
+    limit = i32_field("_limit")  # INPUT I32
 
     def __init__(self) -> None:
         self.limit = 0  # INPUT I32
@@ -222,7 +224,7 @@ class Search:
             self.table.items[i] = float(i) * 0.5
         self.first_square = -1
         for i in range(20):
-            if i * i > self.limit:
+            if i * i > self._limit:
                 self.first_square = i
                 break
         self.spins = 0
@@ -233,7 +235,7 @@ class Search:
                 if j >= self.spins:
                     break
                 self.inner_runs = wrap_i32(self.inner_runs + 1)
-            if self.spins >= self.limit:
+            if self.spins >= self._limit:
                 break
         k = 0
         self.depth = 0.0

@@ -5,7 +5,13 @@
 
 from typing import ClassVar
 
-from aerolang.backends.python.runtime import Pool, binary32_field, f32, wrap_i32
+from aerolang.backends.python.runtime import (
+    Pool,
+    binary32_field,
+    f32,
+    i32_field,
+    wrap_i32,
+)
 
 
 class Search:
@@ -200,8 +206,9 @@ class Search:
         'instances': [],
     }
 
-    __slots__ = ("_level", "depth", "first_square", "inner_runs", "limit", "spins", "table")
+    __slots__ = ("_level", "_limit", "depth", "first_square", "inner_runs", "spins", "table")
 
+    limit = i32_field("_limit")  # INPUT I32
     level = binary32_field("_level")  # INPUT F32@m
 
     def __init__(self) -> None:
@@ -225,7 +232,7 @@ class Search:
             self.table.items[i] = f32(f32(i) * 0.5)
         self.first_square = -1
         for i in range(20):
-            if i * i > self.limit:
+            if i * i > self._limit:
                 self.first_square = i
                 break
         self.spins = 0
@@ -236,7 +243,7 @@ class Search:
                 if j >= self.spins:
                     break
                 self.inner_runs = wrap_i32(self.inner_runs + 1)
-            if self.spins >= self.limit:
+            if self.spins >= self._limit:
                 break
         k = 0
         self.depth = 0.0

@@ -742,7 +742,14 @@ class Autopilot:
                             'point': False,
                         },
                         'initial': 0.0,
-                        'bounds': None,
+                        'bounds': {
+                            'min': {
+                                'value': -1.0,
+                                'inclusive': True,
+                                'clause': 'ENSURE at line 62',
+                            },
+                            'max': {'value': 1.0, 'inclusive': True, 'clause': 'ENSURE at line 62'},
+                        },
                         'line': 49,
                         'symbol': 'elevator',
                     },
@@ -765,7 +772,14 @@ class Autopilot:
                             'point': False,
                         },
                         'initial': 0.0,
-                        'bounds': None,
+                        'bounds': {
+                            'min': {
+                                'value': -1.0,
+                                'inclusive': True,
+                                'clause': 'ENSURE at line 63',
+                            },
+                            'max': {'value': 1.0, 'inclusive': True, 'clause': 'ENSURE at line 63'},
+                        },
                         'line': 50,
                         'symbol': 'aileron',
                     },
@@ -788,7 +802,10 @@ class Autopilot:
                             'point': False,
                         },
                         'initial': 0.699999988079071,
-                        'bounds': None,
+                        'bounds': {
+                            'min': {'value': 0.0, 'inclusive': True, 'clause': 'ENSURE at line 64'},
+                            'max': {'value': 1.0, 'inclusive': True, 'clause': 'ENSURE at line 64'},
+                        },
                         'line': 51,
                         'symbol': 'throttle',
                     },

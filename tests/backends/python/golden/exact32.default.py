@@ -11,6 +11,7 @@ from aerolang.backends.python.runtime import (
     exp,
     float_div,
     hypot,
+    i32_field,
     log,
     sin,
     sqrt,
@@ -464,7 +465,9 @@ class Filter:
         'instances': [],
     }
 
-    __slots__ = ("GAIN", "angle", "counted", "distance", "feet", "growth", "n", "narrowed", "product", "ratio", "root", "smooth", "total", "waves", "wide", "widened", "x", "y")
+    __slots__ = ("GAIN", "_n", "angle", "counted", "distance", "feet", "growth", "narrowed", "product", "ratio", "root", "smooth", "total", "waves", "wide", "widened", "x", "y")
+
+    n = i32_field("_n")  # INPUT I32
 
     def __init__(self, *, GAIN: float = 0.3) -> None:
         self.GAIN = GAIN  # PARAM F32
@@ -493,7 +496,7 @@ class Filter:
         self.ratio = float_div(self.x, self.y)
         self.feet = self.x * 3.2808398950131235
         self.narrowed = self.wide + self.x
-        self.counted = float(self.n) * 0.1
+        self.counted = float(self._n) * 0.1
         self.root = sqrt(self.x * self.x + self.y * self.y)
         self.waves = sin(self.x / 1.0) + cos(self.y / 1.0)
         self.angle = atan2(self.y, self.x)

@@ -5,7 +5,13 @@
 
 from typing import ClassVar
 
-from aerolang.backends.python.runtime import binary32_field, f32, float_div, sqrt
+from aerolang.backends.python.runtime import (
+    binary32_field,
+    f32,
+    float_div,
+    i32_field,
+    sqrt,
+)
 from aerolang.ir.portable_math import atan2f, cosf, expf, hypotf, logf, sinf
 
 TENTH = 0.10000000149011612  # CONST F32
@@ -456,11 +462,12 @@ class Filter:
         'instances': [],
     }
 
-    __slots__ = ("_GAIN", "_x", "_y", "angle", "counted", "distance", "feet", "growth", "n", "narrowed", "product", "ratio", "root", "smooth", "total", "waves", "wide", "widened")
+    __slots__ = ("_GAIN", "_n", "_x", "_y", "angle", "counted", "distance", "feet", "growth", "narrowed", "product", "ratio", "root", "smooth", "total", "waves", "wide", "widened")
 
     GAIN = binary32_field("_GAIN")  # PARAM F32
     x = binary32_field("_x")  # INPUT F32@m
     y = binary32_field("_y")  # INPUT F32@m
+    n = i32_field("_n")  # INPUT I32
 
     def __init__(self, *, GAIN: float = 0.30000001192092896) -> None:
         self.GAIN = GAIN  # PARAM F32
@@ -489,7 +496,7 @@ class Filter:
         self.ratio = f32(float_div(self.x, self.y))
         self.feet = f32(self.x * 3.2808399200439453)
         self.narrowed = f32(f32(self.wide) + self.x)
-        self.counted = f32(f32(self.n) * 0.10000000149011612)
+        self.counted = f32(f32(self._n) * 0.10000000149011612)
         self.root = f32(sqrt(f32(f32(self.x * self.x) + f32(self.y * self.y))))
         self.waves = f32(sinf(f32(self.x / 1.0)) + cosf(f32(self.y / 1.0)))
         self.angle = atan2f(self.y, self.x)

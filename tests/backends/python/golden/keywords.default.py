@@ -5,7 +5,7 @@
 
 from typing import ClassVar
 
-from aerolang.backends.python.runtime import wrap_i32
+from aerolang.backends.python.runtime import i32_field, wrap_i32
 
 f32_ = 2.0  # CONST F32
 wrap_i32_ = 7  # CONST I32
@@ -282,7 +282,10 @@ class lambda_:
         'instances': [{'name': 'True', 'component': 'lambda', 'params': {'class': 3.0, 'print': 1}}],
     }
 
-    __slots__ = ("Pool_", "_tick", "_tick_", "class_", "l_", "print_", "return_", "self_", "step_", "step_fast_", "u__slots__")
+    __slots__ = ("_Pool_", "_print_", "_tick", "_tick_", "class_", "l_", "return_", "self_", "step_", "step_fast_", "u__slots__")
+
+    print_ = i32_field("_print_")  # PARAM I32
+    Pool_ = i32_field("_Pool_")  # PARAM I32
 
     def __init__(self, *, class_: float = 1.5, print_: int, self_: float = 0.25, Pool_: int = 3) -> None:
         self.class_ = class_  # PARAM F32
@@ -306,12 +309,12 @@ class lambda_:
         """LOOP fast, PERIOD 0.01 s (every base tick)."""
         self.return_ = self.def_(self.step_, f32_)
         self.step_fast_ = wrap_i32(self.step_fast_ + wrap_i32_)
-        self._tick_ = wrap_i32(self._tick_ + self.print_)
+        self._tick_ = wrap_i32(self._tick_ + self._print_)
 
     def step_slow(self) -> None:
         """LOOP slow, PERIOD 0.02 s (every 2 base ticks)."""
         self.u__slots__ = wrap_i32(self.u__slots__ + 1)
-        self.l_ = wrap_i32(self.l_ + self.Pool_)
+        self.l_ = wrap_i32(self.l_ + self._Pool_)
 
     def step(self) -> None:
         """One base tick (0.01 s): fast every tick, slow every 2nd tick."""

@@ -805,7 +805,18 @@ class MorphingWingController:
                             'point': False,
                         },
                         'initial': 0.8500000238418579,
-                        'bounds': None,
+                        'bounds': {
+                            'min': {
+                                'value': 0.699999988079071,
+                                'inclusive': True,
+                                'clause': 'INVARIANT at line 146',
+                            },
+                            'max': {
+                                'value': 1.0,
+                                'inclusive': True,
+                                'clause': 'INVARIANT at line 146',
+                            },
+                        },
                         'line': 132,
                         'symbol': 'span_cmd',
                     },
@@ -828,7 +839,18 @@ class MorphingWingController:
                             'point': False,
                         },
                         'initial': 0.18000000715255737,
-                        'bounds': None,
+                        'bounds': {
+                            'min': {
+                                'value': 0.11999999731779099,
+                                'inclusive': True,
+                                'clause': 'INVARIANT at line 147',
+                            },
+                            'max': {
+                                'value': 0.23999999463558197,
+                                'inclusive': True,
+                                'clause': 'INVARIANT at line 147',
+                            },
+                        },
                         'line': 133,
                         'symbol': 'camber_cmd',
                     },
@@ -864,7 +886,18 @@ class MorphingWingController:
                             'point': False,
                         },
                         'initial': 0,
-                        'bounds': None,
+                        'bounds': {
+                            'min': {
+                                'value': 0,
+                                'inclusive': True,
+                                'clause': 'INVARIANT at line 153',
+                            },
+                            'max': {
+                                'value': 3,
+                                'inclusive': True,
+                                'clause': 'INVARIANT at line 153',
+                            },
+                        },
                         'line': 135,
                         'symbol': 'mode',
                     },
@@ -887,7 +920,18 @@ class MorphingWingController:
                             'point': False,
                         },
                         'initial': 0,
-                        'bounds': None,
+                        'bounds': {
+                            'min': {
+                                'value': 0,
+                                'inclusive': True,
+                                'clause': 'INVARIANT at line 154',
+                            },
+                            'max': {
+                                'value': 50,
+                                'inclusive': True,
+                                'clause': 'INVARIANT at line 154',
+                            },
+                        },
                         'line': 136,
                         'symbol': 'bad_ticks',
                     },

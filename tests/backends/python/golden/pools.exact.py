@@ -5,7 +5,7 @@
 
 from typing import ClassVar
 
-from aerolang.backends.python.runtime import List, Pool, binary32_field, f32
+from aerolang.backends.python.runtime import List, Pool, binary32_field, f32, i32_field
 
 
 class History:
@@ -246,7 +246,9 @@ class History:
         'instances': [],
     }
 
-    __slots__ = ("buffer", "head", "log", "logged", "mean", "probe", "probed", "sample", "weights")
+    __slots__ = ("_probe", "buffer", "head", "log", "logged", "mean", "probed", "sample", "weights")
+
+    probe = i32_field("_probe")  # INPUT I32
 
     def __init__(self, *, weights: list | None = None) -> None:
         self.weights = Pool('History.weights', 'pools.aero', 4, 0.25, values=weights)  # PARAM POOL<F64, 4>
@@ -275,7 +277,7 @@ class History:
         for i in range(4):
             total = total + self.weights.items[i] * self.buffer.items[i]
         self.mean = total
-        self.probed = self.buffer.get(self.probe, line=31)
+        self.probed = self.buffer.get(self._probe, line=31)
         self.logged = len(self.log)
 
     step = step_record  # one rate group: a step is one run of the loop
@@ -500,7 +502,9 @@ class Reader:
         'instances': [],
     }
 
-    __slots__ = ("history", "seen", "which")
+    __slots__ = ("_which", "history", "seen")
+
+    which = i32_field("_which")  # INPUT I32
 
     def __init__(self) -> None:
         self.which = 0  # INPUT I32
@@ -509,7 +513,7 @@ class Reader:
 
     def step_read(self) -> None:
         """LOOP read, PERIOD 0.01 s (every base tick)."""
-        self.history.put(self.which, 2.0)
-        self.seen = self.history.buffer.get(self.which, line=56) + self.history.weights.items[0] * 1.0
+        self.history.put(self._which, 2.0)
+        self.seen = self.history.buffer.get(self._which, line=56) + self.history.weights.items[0] * 1.0
 
     step = step_read  # one rate group: a step is one run of the loop
