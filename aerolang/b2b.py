@@ -59,6 +59,59 @@ def subject_label(s: harness.Subject) -> str:
 
 # --- running one target --------------------------------------------------------------------------
 Trace = list[str]  # one line per step, "end" after each subject
+STOPPED = "!stopped"  # a trace line: the step failed at run time (a POOL index out of range)
+
+
+def _run_time_errors() -> tuple[type[BaseException], ...]:
+    from aerolang.backends.python.runtime import PoolIndexError
+    from aerolang.ir.interpreter import InterpreterError
+
+    return (InterpreterError, PoolIndexError)
+
+
+class _Guarded:
+    """A driven object whose step (or PROC call) may fail at run time, as the language defines
+    for an out-of-range POOL index outside @EMBEDDED: the failure is recorded with its step, and
+    the object is not stepped again (after it the targets may legitimately differ)."""
+
+    def __init__(self, obj):
+        object.__setattr__(self, "_obj", obj)
+        object.__setattr__(self, "_calls", 0)
+        object.__setattr__(self, "failed", None)  # (call number, message)
+
+    def __getattr__(self, name: str):
+        value = getattr(object.__getattribute__(self, "_obj"), name)
+        return self._guard(value) if callable(value) and not isinstance(value, type) else value
+
+    def __setattr__(self, name: str, value) -> None:
+        setattr(object.__getattribute__(self, "_obj"), name, value)
+
+    def _guard(self, function):
+        def guarded(*args):
+            calls = object.__getattribute__(self, "_calls")
+            object.__setattr__(self, "_calls", calls + 1)
+            if object.__getattribute__(self, "failed") is not None:
+                return None
+            try:
+                return function(*args)
+            except _run_time_errors() as err:
+                object.__setattr__(self, "failed", (calls, str(err)))
+                return None
+
+        return guarded
+
+
+def _driven(obj, subject: harness.Subject, steps: int) -> Trace:
+    """harness.run_python on a guarded object: the trace up to a run-time failure, then one
+    STOPPED line naming it (the step it happened in is the line's position)."""
+    guarded = _Guarded(obj)
+    lines = harness.run_python(guarded, subject, steps)
+    if guarded.failed is None:
+        return lines + ["end"]
+    calls, message = guarded.failed
+    per_step = max(1, len(subject.procs)) if subject.procs else 1
+    step = calls // per_step
+    return lines[:step] + [f"{STOPPED} {message}", "end"]
 
 
 def _python_module(module: nodes.Module, work: Path):
@@ -92,7 +145,7 @@ def _objects_trace(module: nodes.Module, loaded, chosen, steps: int) -> Trace:
                 members[f.name]: 0 for f in comp.fields if f.kind == "PARAM" and f.init is None
             }
             obj = getattr(loaded, py.module_scope[s.component])(**required)
-        lines += harness.run_python(obj, s, steps) + ["end"]
+        lines += _driven(obj, s, steps)
     return lines
 
 
@@ -141,7 +194,7 @@ def _interpreter_trace(module: nodes.Module, chosen, steps: int) -> Trace:
             comp = next(c for c in module.components if c.name == s.component)
             required = {f.name: 0 for f in comp.fields if f.kind == "PARAM" and f.init is None}
             instance = it.instantiate(s.component, **required)
-        lines += harness.run_python(_InterpreterObject(it, instance, module), s, steps) + ["end"]
+        lines += _driven(_InterpreterObject(it, instance, module), s, steps)
     return lines
 
 
@@ -220,17 +273,29 @@ def _decoded(token: str, t) -> str:
 
 
 def first_difference(target: str, chosen, expected: Trace, actual: Trace) -> Difference | None:
+    """The first value that differs, subject by subject. Where the reference stopped at run time
+    the target must stop at the same step (a Python-side target) or, on bare metal, where the
+    harness cannot report it and the C code carries on with the nearest element, is compared up
+    to that step only."""
     e, a = iter(expected), iter(actual)
     for s in chosen:
         names, types = _value_names(s), s.tokens
         step = 0
         while True:
             want, got = next(e, None), next(a, None)
+            if want is not None and want.startswith(STOPPED):
+                if got is not None and not got.startswith(STOPPED) and target in CORTEX:
+                    while got not in (None, "end"):  # the rest of this subject is not compared
+                        got = next(a, None)
+                    next(e, None)
+                    break
+                if got is not None and got.startswith(STOPPED):
+                    got, want = STOPPED, STOPPED  # the messages differ by engine, not the event
             if want != got:
-                if want in (None, "end") or got in (None, "end"):
-                    return Difference(
-                        target, subject_label(s), step, "<trace length>", str(want), str(got)
-                    )
+                stopped = [x for x in (want, got) if x is not None and x.startswith(STOPPED)]
+                if stopped or want in (None, "end") or got in (None, "end"):
+                    what = "<stopped at run time>" if stopped else "<trace length>"
+                    return Difference(target, subject_label(s), step, what, str(want), str(got))
                 w, g = want.split(), got.split()
                 k = next(i for i in range(max(len(w), len(g))) if w[i : i + 1] != g[i : i + 1])
                 t = types[k] if k < len(types) else None
@@ -243,10 +308,28 @@ def first_difference(target: str, chosen, expected: Trace, actual: Trace) -> Dif
                     _decoded(w[k] if k < len(w) else "?", t),
                     _decoded(g[k] if k < len(g) else "?", t),
                 )
+            if want == STOPPED:
+                next(e, None), next(a, None)  # both "end"
+                break
             if want == "end":
                 break
             step += 1
     return None
+
+
+def stops(chosen, trace_: Trace) -> list[str]:
+    """The run-time failures of a trace: subject, step and message."""
+    found, k, step = [], 0, 0
+    for line in trace_:
+        if line == "end":
+            k, step = k + 1, 0
+        elif line.startswith(STOPPED):
+            found.append(
+                f"{subject_label(chosen[k])} stopped in step {step + 1}: {line[len(STOPPED) + 1 :]}"
+            )
+        else:
+            step += 1
+    return found
 
 
 # --- the command --------------------------------------------------------------------------------
@@ -285,9 +368,12 @@ def run(
             seconds = time.perf_counter() - started
             if reference is None:
                 reference = lines
-                report(
-                    f"  {target:7s} reference, {len(lines) - len(chosen)} steps traced ({seconds:.2f} s)"
-                )
+                report(f"  {target:7s} reference ({seconds:.2f} s)")
+                for stop in stops(chosen, lines):
+                    report(
+                        f"          {stop} (a run-time error the language defines: every target "
+                        "must agree up to it and, where it can tell, stop there too)"
+                    )
                 continue
             diff = first_difference(target, chosen, reference, lines)
             runs.append(TargetRun(target, seconds, diff))

@@ -199,11 +199,13 @@ def model_description(
         root.append(units)
     ET.SubElement(root, "DefaultExperiment", {"startTime": "0", "stepSize": tick})
     model_variables = ET.SubElement(root, "ModelVariables")
+    taken = {s["name"] for s in comp["signals"]}
+    time_name = next(n for n in ("time", "aero_time", "aero_time_") if n not in taken)
     ET.SubElement(
         model_variables,
         "Float64",
         {
-            "name": "time",
+            "name": time_name,  # "time", unless the component has a field of that name
             "valueReference": "0",
             "causality": "independent",
             "variability": "continuous",

@@ -108,3 +108,40 @@ def test_bad_use_and_bad_programs(tmp_path):
         [sys.executable, "-m", "aerolang.cli", "b2b", str(bad)], capture_output=True, text=True
     )
     assert failed.returncode == 1 and "E0101" in failed.stderr and "Traceback" not in failed.stderr
+
+
+FAULTY = b"""MODULE faulty
+COMPONENT Buffer
+  INPUT at: I32
+  OUTPUT last: F32 = 0
+  STATE cells: POOL<F32, 4>
+  STATE n: I32 = 0
+  LOOP l PERIOD 10[ms]
+    n = n + 1
+    IF n > 5
+      cells[at] = 1.0
+    END
+    last = F32(n)
+  END
+END
+"""
+
+
+def test_a_run_time_error_is_where_the_targets_must_stop_together(tmp_path, monkeypatch, capsys):
+    """An out-of-range POOL index outside @EMBEDDED is a run-time error in every engine: the
+    targets agree up to it and stop in the same step; one that carried on would differ."""
+    module = compile_source(FAULTY, "faulty.aero", "c").module
+    assert b2b.run(module, ("interp", "py", "c"), 50) == 0
+    out = capsys.readouterr().out
+    assert "Buffer() stopped in step 6: line 10: index" in out and "all 3 targets agree" in out
+    real = b2b.trace
+
+    def carries_on(target, module, chosen, steps, work):
+        lines = real(target, module, chosen, steps, work)
+        return [ln for ln in lines if not ln.startswith(b2b.STOPPED)] if target == "py" else lines
+
+    monkeypatch.setattr(b2b, "trace", carries_on)
+    assert b2b.run(module, ("interp", "py"), 50) == 1
+    assert "py      DIFFERS from interp: Buffer() after step 6, <stopped at run time>" in (
+        capsys.readouterr().out
+    )

@@ -282,6 +282,14 @@ def test_do_step_runs_h_over_the_base_tick_and_refuses_other_steps(fmus):
     slave.freeInstance()
 
 
+def test_a_field_named_time_keeps_its_name(tmp_path):
+    source = b"MODULE t\nCOMPONENT Clock\n  OUTPUT time: F64@s = 0\n  LOOP l PERIOD 1[s]\n    time = time + 1[s]\n  END\nEND\n"
+    (path,) = emit_module(_module(source), tmp_path)
+    assert validate_fmu(str(path)) == []
+    names = {v.name: v.causality for v in read_model_description(str(path)).modelVariables}
+    assert names == {"aero_time": "independent", "time": "output"}
+
+
 def test_the_export_is_deterministic_and_refuses_what_it_cannot_export(tmp_path):
     source = tmp_path / "mixed.aero"
     source.write_bytes(MIXED)
