@@ -4,7 +4,6 @@ Every decision is made here and in body.py/symbols.py; the templates only lay th
 """
 
 import re
-import shutil
 from dataclasses import dataclass
 from importlib.resources import files
 from pathlib import Path
@@ -15,6 +14,7 @@ from aerolang.backends.c.body import INDENT, BodyWriter
 from aerolang.backends.c.literals import c_type, const_literal, zero_literal
 from aerolang.backends.c.names import mangle_all
 from aerolang.backends.c.operands import operands
+from aerolang.backends.output import write_files
 from aerolang.backends.templating import render
 from aerolang.ir import contracts, interface, nodes
 from aerolang.ir.types import Pool
@@ -81,20 +81,13 @@ def emit_module(module: nodes.Module, out_dir: Path, check_contracts: bool = Fal
     """Write <module>.h, <module>.c, <module>.interface.json and the runtime files into out_dir;
     return their paths. `check_contracts`: --contracts check (ir/contracts.py)."""
     header, source = generate(module, check_contracts)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    written = []
-    files = (
-        (f"{module.name}.h", header),
-        (f"{module.name}.c", source),
-        (f"{module.name}.interface.json", interface.to_json(interface_document(module))),
-    )
-    for name, content in files:
-        path = out_dir / name
-        path.write_text(content)
-        written.append(path)
-    for name in RUNTIME_FILES:
-        written.append(Path(shutil.copyfile(runtime_dir() / name, out_dir / name)))
-    return written
+    files = {
+        f"{module.name}.h": header.encode(),
+        f"{module.name}.c": source.encode(),
+        f"{module.name}.interface.json": interface.to_json(interface_document(module)).encode(),
+    }
+    files |= {name: (runtime_dir() / name).read_bytes() for name in RUNTIME_FILES}
+    return write_files(out_dir, files)
 
 
 def interface_document(module: nodes.Module) -> dict:

@@ -10,6 +10,7 @@ from fractions import Fraction
 from math import lcm
 from pathlib import Path
 
+from aerolang.backends.output import write_files
 from aerolang.backends.python import runtime
 from aerolang.backends.python.body import BodyEmitter, instr_operands, temp_uses
 from aerolang.backends.python.names import PYTHON_KEYWORDS, Scope, python_name
@@ -34,10 +35,7 @@ def emit_module(
 ) -> list[Path]:
     """`check_contracts`: --contracts check (ir/contracts.py); off, clauses generate no code."""
     text = module_text(contracts.check_contracts(module) if check_contracts else module, exact)
-    path = Path(out_dir) / f"{module_file_stem(module.name)}.py"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_bytes(text.encode("utf-8"))
-    return [path]
+    return write_files(Path(out_dir), {f"{module_file_stem(module.name)}.py": text.encode("utf-8")})
 
 
 def module_file_stem(name: str) -> str:

@@ -428,3 +428,44 @@ def test_i32_and_bool_inputs_refuse_what_c_cannot_hold(tmp_path, engine):
     obj.k, obj.go = 7, True
     obj.step()
     assert obj.y == 21 and obj.go is True
+
+
+# --- finding 11: output written all or nothing, never through a link -----------------------------
+
+SMALL = "MODULE t\nCOMPONENT C\n  OUTPUT y: F32 = 0\n  LOOP l PERIOD 1[s]\n    y = y + 1.0\n  END\nEND\n"
+
+
+@pytest.mark.parametrize("target, name", [("c", "t.h"), ("py", "t.py")])
+def test_a_symbolic_link_in_the_output_folder_is_not_followed(tmp_path, target, name):
+    out = tmp_path / "out"
+    out.mkdir()
+    victim = tmp_path / "victim.txt"
+    victim.write_text("precious")
+    (out / name).symlink_to(victim)
+    done = cli(tmp_path, SMALL, "--target", target, "-o", str(out))
+    assert done.returncode == 2 and "symbolic link" in done.stderr, done.stderr
+    assert victim.read_text() == "precious"
+    assert sorted(p.name for p in out.iterdir()) == [name]  # nothing else written either
+
+
+def test_a_failure_while_writing_leaves_the_old_files(tmp_path, monkeypatch):
+    """Was: a new .h beside a stale .c. Every file goes to a temporary first, then is renamed."""
+    from aerolang.backends import generate, output
+
+    out = tmp_path / "out"
+    module = compile_source(SMALL.encode(), "t.aero", "c").module
+    generate(module, "c", out)
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    real_fdopen, calls = output.os.fdopen, []
+
+    def failing_fdopen(fd, mode):
+        calls.append(fd)
+        if len(calls) == 2:
+            raise OSError(28, "No space left on device")
+        return real_fdopen(fd, mode)
+
+    monkeypatch.setattr(output.os, "fdopen", failing_fdopen)
+    changed = compile_source(SMALL.replace("1.0", "2.0").encode(), "t.aero", "c").module
+    with pytest.raises(OSError, match="No space"):
+        generate(changed, "c", out)
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
