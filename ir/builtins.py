@@ -68,6 +68,7 @@ def result_type(
         for a in args[1:]:
             unit_check("E0100", first, a, f"the arguments of {func}()")
         if func in ("atan2",):
+            assert isinstance(first.type, Float)  # checked above
             return Float(first.type.bits, ONE)
         return first.type
     if func in ("is_nan", "is_finite"):

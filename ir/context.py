@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 from aerolang.frontend import ast
 from aerolang.ir import nodes
 from aerolang.ir.numbers import literal_value
-from aerolang.ir.types import BOOL, ERROR, I32, Float, List, Pool, Type
+from aerolang.ir.types import BOOL, ERROR, I32, Error, Float, List, Pool, Type
 from aerolang.ir.unit_resolve import UnitScope
 from aerolang.ir.units import ONE
 
@@ -18,6 +18,7 @@ from aerolang.source import SourceFile, Span
 
 if TYPE_CHECKING:
     from aerolang.ir.lowering.record import LoweringRecord
+    from aerolang.ir.lowering.symbols import Symbol
 
 MAX_POOL_SIZE = 2**31 - 1  # indices are I32
 
@@ -44,7 +45,7 @@ class ProcSig:
 class FieldInfo:
     kind: str
     type: Type
-    symbol: object  # lowering.Symbol
+    symbol: "Symbol"
     decl: ast.FieldDecl
 
 
@@ -131,10 +132,16 @@ class ModuleContext:
             case ast.PoolType(element=element, size=size):
                 elem = self.resolve_type(element, unit_vars)
                 n = self.pool_size(size)
-                return ERROR if n is None or elem is ERROR else Pool(elem, n)
+                if n is None or isinstance(elem, Error):
+                    return ERROR
+                assert not isinstance(elem, (Pool, List))  # the grammar's element is a scalar
+                return Pool(elem, n)
             case ast.ListType(element=element):
                 elem = self.resolve_type(element, unit_vars)
-                return ERROR if elem is ERROR else List(elem)
+                if isinstance(elem, Error):
+                    return ERROR
+                assert not isinstance(elem, (Pool, List))  # the grammar's element is a scalar
+                return List(elem)
         raise AssertionError(t)
 
     def pool_size(self, e: ast.Expr) -> int | None:
@@ -185,10 +192,10 @@ class ModuleContext:
                 v = self.constant_rational(x)
                 return None if v is None else -v
             case ast.Binary(op=op, left=a, right=b) if op in "+-*/":
-                x, y = self.constant_rational(a), self.constant_rational(b)
-                if x is None or y is None or (op == "/" and y == 0):
+                p, q = self.constant_rational(a), self.constant_rational(b)
+                if p is None or q is None or (op == "/" and q == 0):
                     return None
-                return {"+": x + y, "-": x - y, "*": x * y, "/": x / y if y else None}[op]
+                return {"+": p + q, "-": p - q, "*": p * q, "/": p / q if q else None}[op]
             case ast.Name(name=name) if name in self.consts:
                 definition, _ = self.consts[name]
                 if isinstance(definition.type, Float) and not definition.type.unit.is_one:

@@ -21,7 +21,7 @@ from decimal import Decimal
 from fractions import Fraction
 from functools import lru_cache
 from importlib.resources import files
-from typing import Any
+from typing import Any, TypeGuard
 
 from aerolang.ir import nodes
 from aerolang.ir.floats import round_binary32, round_binary64
@@ -189,7 +189,9 @@ def clause_bounds(comp: nodes.Component, consts: dict[str, nodes.Const]) -> dict
 def _comparisons(block: nodes.Block, condition, consts) -> list[tuple[str, str, Any]]:
     """(field, op, constant) with the field on the left, for a condition that is a comparison or
     an AND of them; [] when any part is something else."""
-    made = {i.dest.id: i for i in block.body if isinstance(getattr(i, "dest", None), nodes.Temp)}
+    made = {
+        dest.id: i for i in block.body if isinstance(dest := getattr(i, "dest", None), nodes.Temp)
+    }
     if not isinstance(condition, nodes.Temp) or condition.id not in made:
         return []
     instr = made[condition.id]
@@ -207,7 +209,7 @@ def _comparisons(block: nodes.Block, condition, consts) -> list[tuple[str, str, 
     return []
 
 
-def _is_own_field(op) -> bool:
+def _is_own_field(op: nodes.Operand) -> TypeGuard[nodes.FieldRef]:
     return isinstance(op, nodes.FieldRef) and op.path == ()
 
 

@@ -319,6 +319,7 @@ def binop(op: str, x, y, operand_type: Type):
         return _COMPARE[op](x, y)  # Python float comparisons are IEEE (NaN is unordered)
     if isinstance(operand_type, Int):
         return i32_arith(op, x, y)
+    assert isinstance(operand_type, Float)  # BOOL has only comparisons
     return _arith(op, x, y, operand_type.bits)
 
 
@@ -327,6 +328,7 @@ def cast(x, source: Type, dest: Type):
         return i32_from_float(x)
     if isinstance(source, Int):
         return round_to(x, dest)  # exact integer, rounded once (C: (float)i32)
+    assert isinstance(dest, Float)  # a cast is to I32, F32 or F64
     return to_binary32(x) if dest.bits == 32 else x
 
 
@@ -365,7 +367,8 @@ def builtin(func: str, args: list, first: Type):
             )  # keeps -0.0, inf, nan
         case "sqrt":
             r = math.sqrt(x) if x >= 0 or math.isnan(x) else math.nan
-            return to_binary32(r) if first.bits == 32 else r
+            return to_binary32(r) if isinstance(first, Float) and first.bits == 32 else r
     if func in _PORTABLE:
-        return portable_function(func + ("f" if first.bits == 32 else ""))(*args)
+        single = isinstance(first, Float) and first.bits == 32
+        return portable_function(func + ("f" if single else ""))(*args)
     raise AssertionError(func)

@@ -25,7 +25,7 @@ def lower_module(
     try:
         return _lower(module, m)
     except Exception as err:  # a compiler bug: remember the statement it struck at, for the report
-        err.aerolang_position = m.position
+        setattr(err, "aerolang_position", m.position)  # noqa: B010 (any exception type)
         raise
 
 
@@ -168,7 +168,7 @@ def _signature(m: ModuleContext, info: ComponentInfo, p: ast.ProcDecl) -> ProcSi
     for i, (name, span) in enumerate(p.unit_vars):
         if name in unit_vars[:i]:
             m.diags.error("E0201", f"unit variable '{name}' is declared twice", span)
-    params = []
+    params: list[ParamSig] = []
     for param in p.params:
         if any(q.name == param.name for q in params):
             m.diags.error("E0201", f"parameter '{param.name}' is declared twice", param.span)
@@ -260,17 +260,13 @@ def _proc(m: ModuleContext, info: ComponentInfo, p: ast.ProcDecl) -> nodes.Proc:
         lowerer.declare(
             param.name, Symbol("param", local, param_sig.type, param.span, param_sig.written)
         )
-    leading = 0  # the REQUIREs and ENSUREs before the first statement are the PROC's contract
-    while (
-        leading < len(p.body)
-        and isinstance(p.body[leading], ast.Clause)
-        and p.body[leading].kind in ("REQUIRE", "ENSURE")
-    ):
-        leading += 1
-    clauses = tuple(
-        c for c in (lowerer.clause(stmt, "proc") for stmt in p.body[:leading]) if c is not None
-    )
-    body = lowerer.block(p.body[leading:])
+    contract: list[ast.Clause] = []  # the REQUIREs and ENSUREs before the first statement
+    for stmt in p.body:
+        if not (isinstance(stmt, ast.Clause) and stmt.kind in ("REQUIRE", "ENSURE")):
+            break
+        contract.append(stmt)
+    clauses = tuple(c for c in (lowerer.clause(stmt, "proc") for stmt in contract) if c is not None)
+    body = lowerer.block(p.body[len(contract) :])
     from aerolang.ir.passes.returns import always_returns
 
     if sig.result is not None and not isinstance(sig.result, Error) and not always_returns(body):

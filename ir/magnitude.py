@@ -74,7 +74,7 @@ class Magnitude:
         """The exact value when it is rational (integer exponents, no pi), else None."""
         numerator = denominator = 1
         for b, e in self.factors:
-            if b == PI or e.denominator != 1:
+            if isinstance(b, str) or e.denominator != 1:  # pi is the one base that is not a prime
                 return None
             if e > 0:
                 numerator *= b ** int(e)

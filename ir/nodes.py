@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from aerolang.ir.magnitude import Magnitude
-from aerolang.ir.types import Scalar, Type
+from aerolang.ir.types import Error, Scalar, Type
 
 from aerolang.source import Span
 
@@ -21,8 +21,8 @@ from aerolang.source import Span
 class Const:
     """A constant: exact (Fraction or int or bool); backends round it once to its precision."""
 
-    value: Fraction | int | bool
-    type: Scalar
+    value: Fraction | int | bool | float  # a float only when not finite (inf, nan)
+    type: Scalar | Error  # Error stands in for a value that already has a diagnostic
 
 
 @dataclass(frozen=True, slots=True)
@@ -52,7 +52,7 @@ class FieldRef:
 @dataclass(frozen=True, slots=True)
 class ConstRef:
     name: str
-    type: Scalar
+    type: Scalar | Error  # as its ConstDef's
 
 
 @dataclass(frozen=True, slots=True)
@@ -299,7 +299,7 @@ Instr = (
 @dataclass(frozen=True, slots=True)
 class ConstDef:
     name: str
-    type: Scalar
+    type: Scalar | Error  # Error after a diagnostic: the name stays defined
     value: Const
     span: Span
 

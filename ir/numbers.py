@@ -18,6 +18,7 @@ _NUMBER = re.compile(r"(?P<int>[0-9]+)(?:\.(?P<frac>[0-9]+))?(?:[eE](?P<exp>[+-]
 @lru_cache(maxsize=4096)  # programs repeat their literals; parsing one exactly is not cheap
 def literal_value(text: str) -> Fraction | float:
     m = _NUMBER.fullmatch(text)
+    assert m is not None, text  # the lexer's number token has this form
     digits = (m.group("int") + (m.group("frac") or "")).lstrip("0")
     exponent_text = m.group("exp") or "0"
     exponent_too_large = (

@@ -147,16 +147,16 @@ def print_module(m: nodes.Module) -> str:
             generic = f"<{', '.join(p.unit_vars)}>" if p.unit_vars else ""
             result = f" -> {p.result}" if p.result is not None else ""
             out.append(f"  proc {p.name}{generic}({params}){result} {{")
-            for c in p.clauses:
-                out += clause_lines(c, "    ")
+            for clause in p.clauses:
+                out += clause_lines(clause, "    ")
             out += block_lines(p.body, "    ")
             out.append("  }")
         for loop in comp.loops:
             out.append(f"  loop {loop.name} period {operand(loop.period)} every {loop.every} {{")
             out += block_lines(loop.body, "    ")
             out.append("  }")
-        for c in comp.clauses:
-            out += clause_lines(c, "  ")
+        for clause in comp.clauses:
+            out += clause_lines(clause, "  ")
         out.append("}")
     for inst in m.instances:
         out.append(f"instance {inst.name}: {inst.component}({_args(inst)})")

@@ -6,6 +6,7 @@ no equation makes progress (Kennedy's inference reduces to this for the one-para
 variable signatures PROCs have). Conflicts are left for the argument check to report.
 """
 
+from fractions import Fraction
 from functools import lru_cache
 
 from aerolang.ir.types import Float, Type
@@ -38,7 +39,7 @@ def _solve(pairs: tuple[tuple[Type, Type | None], ...]) -> tuple[tuple[str, Unit
             if len(unknown) == 1:
                 name, exponent = unknown[0]
                 known = Unit(partial.dims, partial.scale)
-                binding[name] = (arg / known) ** (1 / exponent)
+                binding[name] = (arg / known) ** (Fraction(1) / exponent)
                 pending.remove(eq)
                 progress = True
     return tuple(binding.items())

@@ -36,7 +36,7 @@ class Unit:
         return Unit(variables=((name, 1),))
 
     @staticmethod
-    def scaled(factor: Fraction | Magnitude, unit: "Unit | None" = None) -> "Unit":
+    def scaled(factor: Fraction | int | Magnitude, unit: "Unit | None" = None) -> "Unit":
         mag = factor if isinstance(factor, Magnitude) else Magnitude.of(factor)
         return Unit(scale=mag) * (unit or ONE)
 
@@ -107,7 +107,7 @@ def _merge(a, b, sign):
     return tuple(sorted((n, e) for n, e in exps.items() if e != 0))
 
 
-def _power(symbol: str, e: Fraction) -> str:
+def _power(symbol: str, e: Exponent) -> str:
     if e == 1:
         return symbol
     if e.denominator == 1:

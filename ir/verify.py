@@ -4,6 +4,8 @@ Run after lowering and after each pass in the tests; a violation is a compiler b
 error, so it raises instead of reporting a diagnostic.
 """
 
+from typing import NoReturn
+
 from aerolang.ir import nodes
 from aerolang.ir.types import Bool, Error, Float, Int, List, Pool, Type
 
@@ -43,7 +45,7 @@ class _Verifier:
         self.defined_temps: set[int] = set()
         self.loop_depth = 0
 
-    def fail(self, instr, why: str):
+    def fail(self, instr, why: str) -> NoReturn:
         raise VerifyError(
             f"{self.comp.name}: {why} in {type(instr).__name__} at line {instr.span.line}"
         )

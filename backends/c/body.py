@@ -28,7 +28,7 @@ from aerolang.backends.c.operands import operands
 from aerolang.backends.c.symbols import ComponentSymbols, ModuleSymbols
 from aerolang.ir import nodes
 from aerolang.ir.semantics import i32_from_float, wrap_i32
-from aerolang.ir.types import Bool, Float, Int, Pool
+from aerolang.ir.types import Bool, Error, Float, Int, Pool
 from aerolang.ir.walk import instructions, loop_breaks
 
 INDENT = "    "
@@ -157,6 +157,7 @@ class BodyWriter:
                 return Expr(self.field(op), False)
             case nodes.ConstRef(name=n, type=t):
                 value = self.symbols.consts[n]
+                assert not isinstance(t, Error)  # code is generated for programs without errors
                 return Expr(
                     float_literal(rounded(value.value, t.bits), t.bits)
                     if isinstance(t, Float)

@@ -120,6 +120,7 @@ class Printer:
             return Expr("True" if c.value else "False", ATOM)
         if isinstance(t, Int):
             return Expr(str(c.value), ATOM if c.value >= 0 else UNARY)
+        assert isinstance(t, Float)  # code is generated for programs without errors
         return self.float_literal(float_const(c.value, t.bits, self.exact))
 
     def float_literal(self, x: float) -> Expr:

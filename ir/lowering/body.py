@@ -6,6 +6,9 @@ solved at each call. The rules themselves (T-ADD, T-MUL, T-DIV, assignment, call
 here as each instruction is built, so each diagnostic points at the operator or operand at fault.
 """
 
+from collections.abc import Callable
+from typing import TypeVar
+
 from aerolang.frontend import ast
 from aerolang.ir import nodes
 from aerolang.ir.context import ComponentInfo, ModuleContext, ProcSig
@@ -20,6 +23,7 @@ from aerolang.ir.types import BOOL, ERROR, I32, Bool, Error, Int, List, Pool, Ty
 from aerolang.diagnostics import Diagnostics, Note, help_, note
 from aerolang.source import Span
 
+T = TypeVar("T")
 READ_ONLY = {"PARAM": "a PARAM", "INPUT": "an INPUT"}
 
 
@@ -80,7 +84,7 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules, ContractLowerin
         finally:
             self.loop_depth -= 1
 
-    def sub_block(self, fn) -> tuple[nodes.Block, object]:
+    def sub_block(self, fn: Callable[[], T]) -> tuple[nodes.Block, T]:
         """Run `fn` with instructions collected into their own block (conditions, AND/OR)."""
         self.blocks.append([])
         result = fn()

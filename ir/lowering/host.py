@@ -6,7 +6,7 @@ class adds nothing: the attributes are set by BodyLowerer, the methods defined b
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TypeVar
 
 from aerolang.frontend import ast
 from aerolang.ir import nodes
@@ -17,6 +17,8 @@ from aerolang.ir.types import Type
 
 from aerolang.diagnostics import Diagnostics, Note
 from aerolang.source import Span
+
+T = TypeVar("T")
 
 
 class LoweringHost:
@@ -38,7 +40,7 @@ class LoweringHost:
         def emit(self, instr: nodes.Instr) -> None: ...
         def temp(self, t: Type) -> nodes.Temp: ...
         def text(self, span: Span) -> str: ...
-        def sub_block(self, fn: Callable[[], object]) -> tuple[nodes.Block, object]: ...
+        def sub_block(self, fn: Callable[[], T]) -> tuple[nodes.Block, T]: ...
         def declare(self, name: str, sym: Symbol) -> None: ...
         def lookup(self, name: str) -> Symbol | None: ...
 

@@ -110,10 +110,10 @@ class IndexRanges:
             return None
         match op:
             case nodes.Const(value=v) if isinstance(op.type, Int):
-                return Interval(v, v)
+                return Interval(int(v), int(v))
             case nodes.ConstRef(name=n) if isinstance(op.type, Int):
                 v = self.consts[n].value
-                return Interval(v, v)
+                return Interval(int(v), int(v))
             case nodes.Temp(id=i) if i in self.defs:
                 return self.of_instr(self.defs[i], depth + 1)
             case nodes.Local(name=n) if n in self.loop_vars:
@@ -180,7 +180,7 @@ class IndexRanges:
         if name in self.known_states:
             return self.known_states[name]
         init = self.fields[name].init
-        start = Interval(init.value, init.value) if init is not None else Interval(0, 0)
+        start = Interval(int(init.value), int(init.value)) if init is not None else Interval(0, 0)
         assigned = self.guarded(name, lambda: self.join_all(self.state_values.get(name, []), depth))
         if self.state_values.get(name) and assigned is None:
             result = None
@@ -209,11 +209,13 @@ class IndexRanges:
                 # clamp(x, lo, hi) is min(max(x, lo), hi) (docs/language.md): the max rule, then
                 # the min rule; each bound of the result is the same function of the operands'
                 # bounds on that side. An unknown operand is still an I32.
-                a, low, high = self.of(x, depth), self.of(lo, depth), self.of(hi, depth)
+                known, low, high = self.of(x, depth), self.of(lo, depth), self.of(hi, depth)
                 if low is None and high is None:
                     return None
-                a, low, high = a or I32_RANGE, low or I32_RANGE, high or I32_RANGE
-                return Interval(min(max(a.lo, low.lo), high.lo), min(max(a.hi, low.hi), high.hi))
+                known, low, high = known or I32_RANGE, low or I32_RANGE, high or I32_RANGE
+                return Interval(
+                    min(max(known.lo, low.lo), high.lo), min(max(known.hi, low.hi), high.hi)
+                )
             case nodes.Call(func="min" | "max" as f, args=(a, b)) if isinstance(a.type, Int):
                 x, y = self.of(a, depth), self.of(b, depth)
                 if x is None and y is None:
@@ -244,13 +246,14 @@ def _walk(block: nodes.Block, ranges: IndexRanges, embedded: bool, diags: Diagno
             _check_access(instr, ranges, embedded, diags)
         if isinstance(instr, nodes.For):
             _walk(instr.bounds_block, ranges, embedded, diags)
-            outer = ranges.loop_vars.get(instr.var.name, "absent")
+            shadowed = instr.var.name in ranges.loop_vars
+            outer = ranges.loop_vars.get(instr.var.name)
             ranges.loop_vars[instr.var.name] = ranges.of_loop_variable(instr.start, instr.stop)
             _walk(instr.body, ranges, embedded, diags)
-            if outer == "absent":
-                del ranges.loop_vars[instr.var.name]
-            else:
+            if shadowed:
                 ranges.loop_vars[instr.var.name] = outer
+            else:
+                del ranges.loop_vars[instr.var.name]
             continue
         for nested in nested_blocks(instr):
             _walk(nested, ranges, embedded, diags)

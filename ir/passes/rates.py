@@ -6,13 +6,13 @@ from math import gcd, lcm
 
 from aerolang.ir import nodes
 from aerolang.ir.types import Float
-from aerolang.ir.unit_table import builtin_unit
+from aerolang.ir.unit_table import COHERENT
 from aerolang.ir.units import format_unit
 
 from aerolang.diagnostics import Diagnostics, help_
 from aerolang.source import Span
 
-SECOND = builtin_unit("s")
+SECOND = COHERENT["s"]
 # The tick counter of step() is a 32-bit integer that wraps at the schedule's repeat length.
 MAX_TICKS = 2**31 - 1
 

@@ -321,3 +321,14 @@ def test_saved_programs(path):
             pytest.fail(f"{path.name} passes now: remove its `# xfail:` line")
         pytest.xfail(text.splitlines()[0][len("# xfail:") :].strip())
     assert not problems, problems
+
+
+def test_a_unit_variable_under_a_cube_is_solved_exactly():
+    """Found by mypy: u^3 = m^3 was solved with the float exponent 1/3, giving
+    u = m^(18014398509481983/18014398509481984) and two false E0101 errors."""
+    program = (
+        "MODULE q\nCOMPONENT C\n  INPUT x: F64@m^3\n  INPUT w: F64@m\n  OUTPUT y: F64@m = 0\n"
+        "  PROC pick<u>(v: F64@u^3, s: F64@u) -> F64@u\n    RETURN s\n  END\n"
+        "  LOOP l PERIOD 10[ms]\n    y = pick(x, w)\n  END\nEND\n"
+    )
+    assert errors(program) == []
