@@ -190,9 +190,33 @@ class Engine:
             out += group[:KEPT_PER_SIDE]
         return out
 
+    def analysed(self, thresholds: list[float]) -> list["Candidate"]:
+        """The interval analysis's ranges (intervals.py) as candidates: tight where it succeeds."""
+        from aerolang.verify.intervals import Analysis, F, Ints
+
+        try:
+            ranges = Analysis(self.model).run(thresholds)
+        except Exception:  # no range rather than a wrong one; the templates remain
+            return []
+        out = []
+        for key, v in sorted(ranges.items()):
+            f = self.model.fields[key]
+            if isinstance(f.type, Pool):
+                continue
+            if isinstance(v, F):
+                if not v.nan and v.lo <= v.hi and math.isfinite(v.lo) and math.isfinite(v.hi):
+                    out.append(Candidate(key, "finite", 0.0, v.bits))
+                if v.lo > -math.inf and v.lo <= v.hi:
+                    out.append(Candidate(key, "ge", v.lo, v.bits))
+                if v.hi < math.inf and v.lo <= v.hi:
+                    out.append(Candidate(key, "le", v.hi, v.bits))
+            elif isinstance(v, Ints):
+                out += [Candidate(key, "ge", v.lo, 0), Candidate(key, "le", v.hi, 0)]
+        return out
+
     def candidates(self) -> list["Candidate"]:
         thresholds = sorted(self.constants())
-        out = []
+        out = self.analysed(thresholds)
         for key, f in self.model.fields.items():
             if f.kind == "PARAM" or f.kind == "INPUT" or isinstance(f.type, (Pool, Bool)):
                 continue
