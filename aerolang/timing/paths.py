@@ -190,12 +190,13 @@ class Analysis:
                 out = [(nxt, False)]
             succ[a] = out
             todo.extend(t for t, _ in out)
-        leaders = {entry} | {t for outs in succ.values() for t, _ in outs if t != EXIT}
+        # a block starts at the entry, at every branch target and after every instruction that
+        # does not simply fall through
+        leaders = {entry} | {t for outs in succ.values() for t, taken in outs if taken}
         for a, outs in succ.items():
             if a in tails or len(outs) != 1 or outs[0][0] != a + self.image.insns[a].size:
                 leaders |= {t for t, _ in outs}
-                insn = self.image.insns[a]
-                leaders.add(a + insn.size)
+                leaders.add(a + self.image.insns[a].size)
         leaders.discard(EXIT)
         blocks: dict[int, Block] = {}
         for start in sorted(x for x in leaders if x in succ):
@@ -223,6 +224,7 @@ class Analysis:
     def _analyse(self, entry: int, name: str) -> FunctionBound:
         blocks = self._graph(entry, name)
         func = self.image.by_addr.get(entry) or Function(name, entry, 0)
+        _make_reducible(blocks, entry, name)
         loops = _natural_loops(blocks, entry, name)
         assumptions: set[str] = set()
         callees: set[str] = set()
@@ -294,6 +296,117 @@ class Analysis:
             len(loops),
             straight,
         )
+
+
+def _sccs(blocks: dict[int, Block], nodes: set[int]) -> list[set[int]]:
+    """Strongly connected components of the subgraph on `nodes` (Tarjan, iterative)."""
+    index: dict[int, int] = {}
+    low: dict[int, int] = {}
+    stack: list[int] = []
+    on: set[int] = set()
+    out: list[set[int]] = []
+    counter = 0
+    for root in sorted(nodes):
+        if root in index:
+            continue
+        work = [(root, iter([t for t, _ in blocks[root].succs if t in nodes]))]
+        index[root] = low[root] = counter
+        counter += 1
+        stack.append(root)
+        on.add(root)
+        while work:
+            node, it = work[-1]
+            nxt = next(it, None)
+            if nxt is not None:
+                if nxt not in index:
+                    index[nxt] = low[nxt] = counter
+                    counter += 1
+                    stack.append(nxt)
+                    on.add(nxt)
+                    work.append((nxt, iter([t for t, _ in blocks[nxt].succs if t in nodes])))
+                elif nxt in on:
+                    low[node] = min(low[node], index[nxt])
+                continue
+            work.pop()
+            if work:
+                low[work[-1][0]] = min(low[work[-1][0]], low[node])
+            if low[node] == index[node]:
+                comp = set()
+                while True:
+                    x = stack.pop()
+                    on.discard(x)
+                    comp.add(x)
+                    if x == node:
+                        break
+                out.append(comp)
+    return out
+
+
+def _multi_entry_cycle(
+    blocks: dict[int, Block], nodes: set[int], entry: int, preds: dict[int, set[int]]
+) -> tuple[set[int], list[int]] | None:
+    """A cycle of the subgraph on `nodes` entered at more than one block, searched from the
+    outermost level inward (inside a single-entry cycle, its entry removed)."""
+    for comp in _sccs(blocks, nodes):
+        cyclic = len(comp) > 1 or any(t in comp for t, _ in blocks[next(iter(comp))].succs)
+        if not cyclic:
+            continue
+        entries = sorted(n for n in comp if n == entry or preds[n] - comp)
+        if len(entries) > 1:
+            return comp, entries
+        if entries:
+            inner = _multi_entry_cycle(blocks, comp - {entries[0]}, entry, preds)
+            if inner is not None:
+                return inner
+    return None
+
+
+def _make_reducible(blocks: dict[int, Block], entry: int, name: str) -> None:
+    """Node splitting: a cycle with several entries (gcc makes them from loops with early exits)
+    keeps one entry as its header; for each other entry, the blocks of the cycle it reaches
+    before the header are copied for the edges from outside. The paths, and so the bounds, are
+    unchanged; the cycle is then a natural loop. Copies take keys below EXIT."""
+    next_key = EXIT - 1
+    for _ in range(64):
+        preds: dict[int, set[int]] = {b: set() for b in blocks}
+        for b in blocks.values():
+            for t, _ in b.succs:
+                if t in preds:
+                    preds[t].add(b.start)
+        found = _multi_entry_cycle(blocks, set(blocks), entry, preds)
+        if found is None:
+            return
+        comp, entries = found
+        order = {b: k for k, b in enumerate(_reverse_postorder(blocks, entry))}
+        header = min(entries, key=lambda n: order.get(n, len(order)))
+        for e in entries:
+            if e in (header, entry):
+                continue
+            # the part of the cycle reachable from e before the header, copied for the edges
+            # from outside: the copy leads only to the header or out of the cycle
+            region, todo = {e}, [e]
+            while todo:
+                x = todo.pop()
+                for t, _ in blocks[x].succs:
+                    if t in comp and t != header and t not in region:
+                        region.add(t)
+                        todo.append(t)
+            copies = {}
+            for x in sorted(region):
+                copies[x] = next_key
+                next_key -= 1
+            for x, k in copies.items():
+                original = blocks[x]
+                succs = [(copies.get(t, t), taken) for t, taken in original.succs]
+                blocks[k] = Block(k, list(original.insns), succs, original.tail)
+            for p in preds[e] - comp:
+                blocks[p].succs = [
+                    (copies[e] if t == e else t, taken) for t, taken in blocks[p].succs
+                ]
+            break  # the cycles again, with the copy in place
+    raise Unbounded(
+        "irreducible control flow (a cycle with two entries)", name, blocks[entry].insns[0]
+    )
 
 
 def _dominators(blocks: dict[int, Block], entry: int) -> dict[int, set[int]]:

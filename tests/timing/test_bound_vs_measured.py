@@ -45,8 +45,8 @@ def test_example_bound_covers_measurement(toolchain, path, cpu):
     _check(rows)
     if path.name == "two_rates.aero" and cpu != "cortex-m3":
         # FORs over constants (the only other branch, the sign test of `%`, costs the same
-        # either way): the bound is the measurement
-        assert all(r.bound == r.measured for r in rows), rows
+        # either way): at most the one extra test of a loop tested at the top
+        assert all(r.ratio <= TIGHT for r in rows), rows
 
 
 @pytest.mark.parametrize("seed", range(3))
