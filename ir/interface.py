@@ -279,7 +279,8 @@ def _value(value: Fraction | int | bool | float, t: Type) -> Any:
 
 def _instance(module: nodes.Module, inst: nodes.Instance) -> Json:
     comp = next(c for c in module.components if c.name == inst.component)
-    types = {f.name: f.type for f in comp.fields}
+    # a POOL PARAM's argument sets every element: its value is the element's
+    types = {f.name: f.type.element if isinstance(f.type, Pool) else f.type for f in comp.fields}
     return {
         "name": inst.name,
         "component": inst.component,
