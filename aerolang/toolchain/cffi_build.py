@@ -9,6 +9,8 @@ This module imports nothing of the compiler (the simulator's physics uses it).
 from __future__ import annotations
 
 import hashlib
+import itertools
+import os
 import shutil
 import sys
 import tempfile
@@ -62,18 +64,68 @@ class Extension:
         return h.hexdigest()[:24]
 
 
-def build_cached(ext: Extension, cache: Path) -> ModuleType:
-    """The extension's module (its `ffi` and `lib`), built into cache/<digest>/ unless it is there."""
+def build_cached(ext: Extension, cache: Path, fresh: bool = False) -> ModuleType:
+    """The extension's module (its `ffi` and `lib`), built into cache/<digest>/ unless it is there.
+
+    The cache must be private (created 0700; refused when another user owns it or others may
+    write to it), and an entry is used only when the SHA-256 recorded beside its `.so` when it was
+    built still matches: a corrupt or half-removed entry (no `.so`, a truncated one, one that will
+    not import) is removed and built again. `fresh`: a module whose C globals are independent of
+    any earlier load in this process (a second load of the same program), built under a name of
+    its own, since one shared object is loaded once per process."""
     cache = cache.resolve()  # cffi compiles from inside the build directory: no relative paths
+    _private(cache)
     digest = ext.digest()
     name = f"{ext.stem}_{digest}"
-    if name in sys.modules:
+    if fresh:
+        name = f"{name}_{next(_LOADS)}"
+    elif name in sys.modules:
         return sys.modules[name]
-    target = cache / digest
+    target = cache / (digest if not fresh else name.removeprefix(f"{ext.stem}_"))
+    library = _verified(target, name)
+    if library is None:
+        shutil.rmtree(target, ignore_errors=True)
+        library = _build(ext, name, cache, target)
+    try:
+        return import_file(library, name)
+    except ImportError:
+        # Verified yet unloadable (built by another cffi, say): build once more, then give up.
+        shutil.rmtree(target, ignore_errors=True)
+        return import_file(_build(ext, name, cache, target), name)
+
+
+_LOADS = itertools.count(1)
+
+
+def _private(cache: Path) -> None:
+    try:
+        cache.mkdir(mode=0o700, parents=True, exist_ok=True)
+        info = cache.stat()
+    except OSError as err:
+        raise BuildError(f"cannot use the build cache {cache}: {err.strerror or err}") from None
+    if hasattr(os, "getuid") and info.st_uid != os.getuid():
+        raise BuildError(f"the build cache {cache} belongs to another user; use a private one")
+    if info.st_mode & 0o022:
+        raise BuildError(
+            f"others may write to the build cache {cache} (mode {info.st_mode & 0o777:o}); "
+            "it must be private (chmod 700)"
+        )
+
+
+def _digest_of(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _verified(target: Path, name: str) -> Path | None:
+    """The entry's `.so` when its recorded SHA-256 matches, else None."""
     library = next(target.glob(f"{name}*.so"), None) if target.is_dir() else None
     if library is None:
-        library = _build(ext, name, cache, target)
-    return import_file(library, name)
+        return None
+    recorded = library.with_name(library.name + ".sha256")
+    try:
+        return library if recorded.read_text().strip() == _digest_of(library) else None
+    except OSError:
+        return None
 
 
 def _build(ext: Extension, name: str, cache: Path, target: Path) -> Path:
@@ -99,9 +151,13 @@ def _build(ext: Extension, name: str, cache: Path, target: Path) -> Path:
         staged = work / "staged"
         staged.mkdir()
         shutil.copy2(built, staged / built.name)
+        (staged / (built.name + ".sha256")).write_text(_digest_of(built) + "\n")
         try:
             staged.rename(target)  # atomic: a concurrent build of the same key keeps the first
         except OSError:
             if not target.is_dir():
                 raise
-    return next(target.glob(f"{name}*.so"))
+    library = _verified(target, name)
+    if library is None:
+        raise BuildError(f"the build cache entry {target} is not what was just built")
+    return library

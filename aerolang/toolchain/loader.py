@@ -88,11 +88,19 @@ def load_module(
         key=(_gcc_version(),),
     )
     cache = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    # The module-level INSTANCEs are C globals, one copy per loaded shared object: a second load
+    # of the same program gets a build of its own, so initialising it leaves the first alone.
+    digest = extension.digest()
+    fresh = bool(module.instances) and digest in _LOADED
     try:
-        built = build_cached(extension, cache)
+        built = build_cached(extension, cache, fresh=fresh)
     except BuildError as err:
         raise CLoadError(f"building the C code of module {module.name} failed: {err}") from None
+    _LOADED.add(digest)
     return CModule(module, built)
+
+
+_LOADED: set[str] = set()  # the digests loaded in this process
 
 
 @cache

@@ -24,8 +24,16 @@ from aerolang.ir.walk import instructions
 
 RUNTIME_MODULE = "aerolang.backends.python.runtime"
 PORTABLE_MODULE = "aerolang.ir.portable_math"
+# The cffi loader (aerolang/toolchain/loader.py) presents the same names on its wrappers and
+# keeps its own state beside them: a module attribute or member named like one is renamed in
+# both (`lib` becomes `lib_`), so neither hides the other.
+LOADER_MODULE_NAMES = frozenset({"ffi", "lib", "module", "_classes"})
+LOADER_MEMBER_NAMES = frozenset({"_owner", "_ptr", "_wrap", "__interface__"})
 GENERATED_NAMES = (
-    frozenset(runtime.__all__) | frozenset(portable_math.__all__) | frozenset({"ClassVar"})
+    frozenset(runtime.__all__)
+    | frozenset(portable_math.__all__)
+    | frozenset({"ClassVar"})
+    | LOADER_MODULE_NAMES
 )
 TICK = "_tick"
 
@@ -54,7 +62,7 @@ class ComponentNames:
     def __init__(self, comp: nodes.Component, class_name: str, module_names: set[str]):
         self.class_name = class_name
         self.loops = {loop.name: f"step_{loop.name}" for loop in comp.loops}
-        reserved = {"self", "step", TICK, *self.loops.values()}
+        reserved = {"self", "step", TICK, *self.loops.values(), *LOADER_MEMBER_NAMES}
         self.scope = Scope(reserved)
         for f in comp.fields:
             # A PARAM is also a constructor argument, so it must not hide a module-level name

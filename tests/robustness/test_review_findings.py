@@ -469,3 +469,107 @@ def test_a_failure_while_writing_leaves_the_old_files(tmp_path, monkeypatch):
     with pytest.raises(OSError, match="No space"):
         generate(changed, "c", out)
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+# --- finding 9: the cffi loader -----------------------------------------------------------------
+
+LOADED = """MODULE t
+COMPONENT C
+  INPUT _ptr: F32
+  STATE _owner: F32 = 1.0
+  OUTPUT _wrap: F32 = 0
+  LOOP l PERIOD 1[s]
+    _wrap = _wrap + _ptr + _owner
+  END
+END
+INSTANCE lib: C()
+INSTANCE ffi: C()
+INSTANCE module: C()
+INSTANCE _classes: C()
+"""
+
+
+def test_the_loaders_own_names_are_reserved(tmp_path):
+    """Fields `_ptr`, `_owner`, `_wrap` and instances `lib`, `ffi`, `module`, `_classes` were
+    shadowed by the loader's attributes; both backends now rename them the same way."""
+    from aerolang.toolchain.loader import load_module
+
+    module = compile_source(LOADED.encode(), "t.aero", "c").module
+    loaded = load_module(module, "-O0", tmp_path / "cache")
+    py = python_object(module, tmp_path, True)
+    names = ModuleEmitter(module, True)
+    for inst in ("lib", "ffi", "module", "_classes"):
+        assert names.module_scope[inst] == inst + "_"
+        obj = getattr(loaded, inst + "_")
+        obj._ptr_ = 2.0
+        obj.step()
+        assert obj._wrap_ == 3.0
+    assert loaded.lib is not loaded.lib_
+    py._ptr_ = 2.0
+    py.step()
+    assert py._wrap_ == 3.0
+
+
+def test_a_second_load_in_one_process_is_independent(tmp_path):
+    from aerolang.toolchain.loader import load_module
+
+    module = compile_source(LOADED.encode(), "t.aero", "c").module
+    first = load_module(module, "-O0", tmp_path / "cache")
+    first.lib_._ptr_ = 5.0
+    first.lib_.step()
+    second = load_module(module, "-O0", tmp_path / "cache")
+    assert first.lib_._wrap_ == 6.0 and second.lib_._wrap_ == 0.0
+    second.lib_.step()
+    assert first.lib_._wrap_ == 6.0 and second.lib_._wrap_ == 1.0
+
+
+SPOIL = """
+import shutil, sys
+from pathlib import Path
+from aerolang.compiler import compile_source
+from aerolang.toolchain.loader import load_module
+cache = Path(sys.argv[1])
+module = compile_source(open(sys.argv[2], 'rb').read(), 't.aero', 'c').module
+if sys.argv[3] != 'build':
+    (entry,) = [p for p in cache.iterdir() if not p.name.startswith('build-')]
+    (so,) = entry.glob('*.so')
+    if sys.argv[3] == 'truncate':
+        so.write_bytes(so.read_bytes()[:100])
+    elif sys.argv[3] == 'remove':
+        so.unlink()
+    elif sys.argv[3] == 'plant':
+        so.write_bytes(b'\\x7fELF planted by someone else')
+m = load_module(module, '-O0', cache)
+obj = m.lib_
+obj._ptr_ = 1.0
+obj.step()
+print(obj._wrap_)
+"""
+
+
+def test_a_spoiled_cache_entry_is_built_again(tmp_path):
+    """A truncated .so failed forever with ImportError, a directory without one raised
+    StopIteration, and a planted one was loaded unchecked: each entry's SHA-256 is recorded when
+    it is built and checked before it is loaded."""
+    source = tmp_path / "t.aero"
+    source.write_text(LOADED)
+    cache = tmp_path / "cache"
+    for how in ("build", "truncate", "remove", "plant"):
+        done = subprocess.run(
+            [sys.executable, "-c", SPOIL, str(cache), str(source), how],
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        assert done.returncode == 0 and done.stdout == "2.0\n", (how, done.stderr[-2000:])
+
+
+def test_a_cache_others_may_write_to_is_refused(tmp_path):
+    from aerolang.toolchain.loader import CLoadError, load_module
+
+    cache = tmp_path / "shared"
+    cache.mkdir()
+    cache.chmod(0o777)
+    module = compile_source(LOADED.encode(), "t.aero", "c").module
+    with pytest.raises(CLoadError, match="chmod 700"):
+        load_module(module, "-O0", cache)
