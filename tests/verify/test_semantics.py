@@ -8,9 +8,9 @@ import struct
 
 import pytest
 import z3
-
 from aerolang.ir import interpreter, nodes, portable_math
 from aerolang.ir.types import F32, F64, I32
+
 from aerolang.verify import semantics as sem
 from aerolang.verify.engine import _python_value
 
