@@ -15,6 +15,7 @@ failure inside a target, or errors in the program, 2 bad usage or a target that 
 """
 
 import argparse
+import dataclasses
 import importlib.util
 import sys
 import tempfile
@@ -51,6 +52,17 @@ class TargetRun:
     target: str
     seconds: float
     difference: Difference | None
+
+
+def reseeded(subjects: list[harness.Subject], seed: int) -> list[harness.Subject]:
+    """The subjects with their input streams moved by `seed` (0 keeps the harness's seeds); the
+    C harness reads the same seeds, so every target still sees the same inputs."""
+    if seed == 0:
+        return subjects
+    return [
+        dataclasses.replace(s, seed=(s.seed ^ (seed * 0x9E3779B1)) & 0xFFFFFFFF or 1)
+        for s in subjects
+    ]
 
 
 def subject_label(s: harness.Subject) -> str:
@@ -338,8 +350,11 @@ def run(
     targets: tuple[str, ...],
     steps: int,
     report: Callable[[str], None] = print,
+    seed: int = 0,
 ) -> int:
-    chosen = harness.subjects(module)
+    """Run and report; `seed` changes every subject's input stream (0: the harness's own seeds,
+    those of the test suite)."""
+    chosen = reseeded(harness.subjects(module), seed)
     if not chosen:
         report(f"b2b: module {module.name} has no component to drive (no LOOP and no PROC)")
         return 0
@@ -348,7 +363,7 @@ def run(
         f"b2b: module {module.name}: {len(chosen)} subject(s) ({labels}), {steps} steps each "
         f"({int(steps * harness.CALM_FRACTION)} moderate, then adversarial: huge and tiny "
         "exponents, zeros, infinities, NaNs); every OUTPUT and STATE compared bit for bit after "
-        f"every step, NaNs by class; reference: {targets[0]}"
+        f"every step, NaNs by class; reference: {targets[0]}; seed {seed}"
     )
     runs: list[TargetRun] = []
     reference: Trace | None = None
@@ -414,6 +429,12 @@ def main(argv: list[str]) -> int:
     p.add_argument("file", help="the .aero source file")
     p.add_argument("--steps", type=int, default=10_000, help="steps per subject (default 10000)")
     p.add_argument(
+        "--seed",
+        type=int,
+        default=0,
+        help="another stream of inputs (default 0: the test suite's); a run is reproducible",
+    )
+    p.add_argument(
         "--targets",
         type=parse_targets,
         default=DEFAULT_TARGETS,
@@ -435,4 +456,4 @@ def main(argv: list[str]) -> int:
         for d in errors:
             print(render_text(d, result.source), file=sys.stderr)
         return 1
-    return run_with_deep_stack(run, result.module, args.targets, args.steps)
+    return run_with_deep_stack(run, result.module, args.targets, args.steps, print, args.seed)

@@ -145,3 +145,14 @@ def test_a_run_time_error_is_where_the_targets_must_stop_together(tmp_path, monk
     assert "py      DIFFERS from interp: Buffer() after step 6, <stopped at run time>" in (
         capsys.readouterr().out
     )
+
+
+def test_another_seed_is_another_input_stream_that_still_agrees(tmp_path, capsys):
+    module = compile_source(PROGRAM, "mixed.aero", "c").module
+    assert b2b.run(module, ("py", "c"), 200, seed=7) == 0
+    assert "seed 7" in capsys.readouterr().out
+    chosen = harness.subjects(module)
+    moved = b2b.reseeded(chosen, 7)
+    assert b2b.trace("py", module, chosen, 50, tmp_path) != b2b.trace(
+        "py", module, moved, 50, tmp_path
+    )
