@@ -4,8 +4,9 @@ the generated code, each result checked to be code that compiles and means exact
 program with a harmless text in that place means.
 
 Places: the source file's name (docstrings, string literals and comments of both backends), a
-comment inside a type that spans lines (once copied into comments as the type's source text), a
-comment at the end of a declaration, and a unit name as written (µ, μ, Ω). Check: the generated
+comment inside a type that spans lines (once copied into comments as the type's source text) or
+inside a contract clause (whose text reaches ContractError's message and a C comment under
+--contracts check), a comment at the end of a declaration, and a unit name as written (µ, μ, Ω). Check: the generated
 Python parses, and its syntax tree with every string constant blanked equals the harmless
 program's; the generated C, with its comments and string literals blanked, equals the harmless
 program's character for character, and every comment is one line of printable text. A payload the
@@ -19,6 +20,7 @@ from dataclasses import dataclass, field
 from aerolang.backends.c import emit as c_emit
 from aerolang.backends.python.emit import module_text
 from aerolang.compiler import compile_source
+from aerolang.ir import contracts
 
 # Every byte value as a character, then the characters that end lines or hide text elsewhere:
 # NEL, LS, PS, BOM, zero-width space, the bidirectional overrides of "Trojan source", a surrogate
@@ -59,6 +61,8 @@ COMPONENT C
   OUTPUT y: F32@m = 0   # {comment}
   STATE buf: POOL<F32@{unit}, # {comment}
     4>
+  REQUIRE (x > 0.0[m] # {comment}
+    )
   LOOP l PERIOD 10[ms]
     buf[0] = x
     y = buf[0] + gain * x * 1.0[s]
@@ -87,8 +91,11 @@ def generate(source: str, path: str) -> Generated | None:
     if not result.ok:
         return None
     py = compile_source(source.encode("utf-8", "surrogatepass"), path, "py").module
+    # --contracts check in one Python mode and in C: the clause's text reaches a Python string
+    # literal (ContractError's message) and a C comment.
     return Generated(
-        (module_text(py, False), module_text(py, True)), c_emit.generate(result.module)
+        (module_text(py, False), module_text(contracts.check_contracts(py), True)),
+        c_emit.generate(result.module, check_contracts=True),
     )
 
 
