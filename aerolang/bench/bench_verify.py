@@ -125,7 +125,9 @@ def frama_c_peer() -> list[str]:
         return [f"Frama-C failed: {text.strip()[:300]}", ""]
     for name in ("rate", "bounded"):
         # EVA reports alarms only; an assertion it proves is listed in its final report
-        statuses.setdefault(name, "valid" if re.search(rf"{name}.*[Vv]alid", text) else "not reported")
+        statuses.setdefault(
+            name, "valid" if re.search(rf"{name}.*[Vv]alid", text) else "not reported"
+        )
     return [
         "## The same step case under Frama-C EVA (abstract interpretation of the generated C)",
         "",
