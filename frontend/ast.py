@@ -54,6 +54,14 @@ class ScalarType:
 
 
 @dataclass(frozen=True, slots=True)
+class NamedType:
+    """A type written as a name: an ENUM."""
+
+    name: str
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
 class PoolType:
     element: ScalarType
     size: "Expr"
@@ -66,7 +74,7 @@ class ListType:
     span: Span
 
 
-TypeExpr = ScalarType | PoolType | ListType
+TypeExpr = ScalarType | PoolType | ListType | NamedType
 
 # --- expressions ----------------------------------------------------------------------------
 
@@ -310,6 +318,16 @@ class ConstDecl:
 
 
 @dataclass(frozen=True, slots=True)
+class EnumDecl:
+    """`ENUM Name = A | B | C` (module level)."""
+
+    name: str
+    name_span: Span
+    members: tuple[tuple[str, Span], ...]
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
 class InstanceDecl:
     name: str
     name_span: Span
@@ -378,5 +396,5 @@ class Module:
     name: str
     name_span: Span
     annotations: tuple[Annotation, ...]
-    items: tuple[UnitDecl | ConstDecl | ComponentDecl | InstanceDecl, ...]
+    items: tuple[UnitDecl | ConstDecl | ComponentDecl | InstanceDecl | EnumDecl, ...]
     span: Span

@@ -74,6 +74,14 @@ class AstBuilder:
             _ident(name), name.span, annotations, tuple(rest[1:]), _upto(span, name)
         )
 
+    def enum_decl(self, span, name, *members):
+        return ast.EnumDecl(
+            _ident(name),
+            name.span,
+            tuple((_ident(m), m.span) for m in members),
+            _upto(span, members[-1]),
+        )
+
     def instance_decl(self, span, name, component, args):
         return ast.InstanceDecl(
             _ident(name),
@@ -139,6 +147,9 @@ class AstBuilder:
                 f"{kind.value} is dimensionless; use F32@unit or F64@unit for a quantity",
             )
         return ast.ScalarType(kind.value, unit, span)
+
+    def named_type(self, span, name):
+        return ast.NamedType(_ident(name), name.span)
 
     def pool_type(self, span, _lt, element, size, _gt):
         return ast.PoolType(element, size, span)

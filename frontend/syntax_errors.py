@@ -214,6 +214,8 @@ def unexpected_token_message(tables: Tables, err: UnexpectedToken) -> tuple[str,
         help_text = f"'{tok.value}' is a reserved keyword and cannot be used as a name"
     elif tok.type == "NAME" and tok.value.upper() in KEYWORDS and tok.value != tok.value.upper():
         help_text = f"keywords are upper case: did you mean '{tok.value.upper()}'?"
+    elif tok.value in ("|", "&"):  # `|` separates enumerators only (ENUM Mode = A | B)
+        help_text = "use AND / OR"
     elif tok.type == "$END" and "END" in expected:
         help_text = "a block is missing its END"
     elif tok.type in _STATEMENT_STARTS - {"NAME"} and _MEMBER_STARTS <= expected:

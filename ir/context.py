@@ -2,6 +2,7 @@
 signatures (collected before any body is lowered, so declaration order never matters inside a
 component)."""
 
+import difflib
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import TYPE_CHECKING
@@ -9,11 +10,11 @@ from typing import TYPE_CHECKING
 from aerolang.frontend import ast
 from aerolang.ir import nodes
 from aerolang.ir.numbers import literal_value
-from aerolang.ir.types import BOOL, ERROR, I32, Error, Float, List, Pool, Type
+from aerolang.ir.types import BOOL, ERROR, I32, Enum, Error, Float, List, Pool, Type
 from aerolang.ir.unit_resolve import UnitScope
 from aerolang.ir.units import ONE
 
-from aerolang.diagnostics import Diagnostics, note
+from aerolang.diagnostics import Diagnostics, help_, note
 from aerolang.source import SourceFile, Span
 
 if TYPE_CHECKING:
@@ -78,11 +79,13 @@ class ModuleContext:
     units: UnitScope = field(default_factory=UnitScope)
     consts: dict[str, tuple[nodes.ConstDef, str]] = field(default_factory=dict)
     components: dict[str, ComponentInfo] = field(default_factory=dict)
+    enums: dict[str, tuple[Enum, Span]] = field(default_factory=dict)  # name -> (type, where)
     # The operand types of each `*` and `/` lowered, by AST node, for the note on how a unit came about.
     operand_types: dict[int, tuple[Type, Type]] = field(default_factory=dict)
     position: Span | None = None  # the statement being lowered, for an internal error report
     record: "LoweringRecord | None" = None  # for tools: what each expression and name was
     clause_count: int = 0  # contract clauses numbered so far (ids; docs/language.md, Contracts)
+    module_name: str = ""  # the MODULE's name (an ENUM type records where it was declared)
 
     def snippet(self, span: Span) -> str:
         lines = self.source.lines
@@ -142,6 +145,21 @@ class ModuleContext:
                     return ERROR
                 assert not isinstance(elem, (Pool, List))  # the grammar's element is a scalar
                 return List(elem)
+            case ast.NamedType(name=name, span=span):
+                if name in self.enums:
+                    return self.enums[name][0]
+                close = difflib.get_close_matches(name, list(self.enums), n=1)
+                self.diags.error(
+                    "E0200",
+                    f"undefined type '{name}'",
+                    span,
+                    help_(
+                        f"did you mean '{close[0]}'?"
+                        if close
+                        else "a type is F32, F64, I32, BOOL, POOL<...>, LIST<...> or an ENUM"
+                    ),
+                )
+                return ERROR
         raise AssertionError(t)
 
     def pool_size(self, e: ast.Expr) -> int | None:
@@ -206,5 +224,13 @@ class ModuleContext:
 
 def _with_diags(m: ModuleContext, diags: Diagnostics) -> ModuleContext:
     return ModuleContext(
-        m.source, diags, m.embedded, m.units, m.consts, m.components, m.operand_types
+        m.source,
+        diags,
+        m.embedded,
+        m.units,
+        m.consts,
+        m.components,
+        m.enums,
+        m.operand_types,
+        module_name=m.module_name,
     )

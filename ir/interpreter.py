@@ -23,7 +23,7 @@ from aerolang.ir.semantics import (
     portable_function,
     wrap_i32,
 )
-from aerolang.ir.types import Bool, Float, Int, List, Pool, Type
+from aerolang.ir.types import Bool, Enum, Float, Int, List, Pool, Type
 
 
 class InterpreterError(RuntimeError):
@@ -70,7 +70,7 @@ def round_to(value, t: Type):
                 to_binary32(value) if isinstance(value, float) else round_binary32(Fraction(value))
             )
         return round_binary64(value)  # total: beyond binary64 is an infinity
-    if isinstance(t, Int):
+    if isinstance(t, (Int, Enum)):
         return int(value)
     if isinstance(t, Bool):
         return bool(value)
@@ -86,8 +86,8 @@ def _const_value(c: nodes.Const):
 def zero(t: Type):
     if isinstance(t, Float):
         return 0.0
-    if isinstance(t, Int):
-        return 0
+    if isinstance(t, (Int, Enum)):
+        return 0  # an ENUM's first enumerator
     if isinstance(t, Bool):
         return False
     if isinstance(t, List):

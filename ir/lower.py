@@ -7,7 +7,7 @@ from aerolang.ir import nodes
 from aerolang.ir.context import ComponentInfo, FieldInfo, ModuleContext, ParamSig, ProcSig
 from aerolang.ir.lowering import BodyLowerer, Symbol
 from aerolang.ir.lowering.record import LoweringRecord
-from aerolang.ir.types import ERROR, Error, Float, List, Pool, Type
+from aerolang.ir.types import ERROR, Enum, Error, Float, List, Pool, Type
 
 from aerolang.diagnostics import Diagnostics, help_, note
 from aerolang.source import SourceFile
@@ -31,10 +31,14 @@ def lower_module(
 
 def _lower(module: ast.Module, m: ModuleContext) -> nodes.Module:
     source, diags, embedded = m.source, m.diags, m.embedded
+    m.module_name = module.name
     _check_module_names(module, diags)
     for item in module.items:
         if isinstance(item, ast.UnitDecl):
             m.units.declare(item, diags)
+    for item in module.items:
+        if isinstance(item, ast.EnumDecl):
+            _enum(m, item)
     for item in module.items:
         if isinstance(item, ast.ConstDecl):
             _const(m, item)
@@ -61,6 +65,7 @@ def _lower(module: ast.Module, m: ModuleContext) -> nodes.Module:
         lowered,
         instances,
         module.span,
+        tuple(t for t, _ in m.enums.values()),
     )
 
 
@@ -90,6 +95,21 @@ def _check_module_names(module: ast.Module, diags: Diagnostics) -> None:
             )
         else:
             seen[item.name] = item.name_span
+
+
+def _enum(m: ModuleContext, decl: ast.EnumDecl) -> None:
+    seen: dict[str, ast.Span] = {}
+    for name, span in decl.members:
+        if name in seen:
+            m.diags.error(
+                "E0201",
+                f"'{name}' is already an enumerator of {decl.name}",
+                span,
+                note("first defined here", seen[name]),
+            )
+        seen.setdefault(name, span)
+    if decl.name not in m.enums:
+        m.enums[decl.name] = (Enum(m.module_name, decl.name, tuple(seen)), decl.name_span)
 
 
 def _const(m: ModuleContext, decl: ast.ConstDecl) -> None:

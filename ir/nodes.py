@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from aerolang.ir.magnitude import Magnitude
-from aerolang.ir.types import Error, Scalar, Type
+from aerolang.ir.types import Enum, Error, Scalar, Type
 
 from aerolang.source import Span
 
@@ -365,3 +365,4 @@ class Module:
     components: tuple[Component, ...]
     instances: tuple[Instance, ...]
     span: Span
+    enums: tuple[Enum, ...] = ()  # in declaration order

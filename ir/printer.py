@@ -2,10 +2,13 @@
 
 from aerolang.ir import nodes
 from aerolang.ir.floats import round_binary32
+from aerolang.ir.types import Enum
 
 
 def operand(op: nodes.Operand) -> str:
     match op:
+        case nodes.Const(value=v, type=Enum() as t):
+            return f"{t.name}.{t.members[v]}"
         case nodes.Const(value=v, type=t):
             return f"{_value(v, t)}:{t}"
         case nodes.Temp(id=i):

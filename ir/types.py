@@ -1,4 +1,4 @@
-"""AeroLang value types: quantities (F32@unit, F64@unit), I32, BOOL, POOL<T, N>, LIST<T>."""
+"""AeroLang value types: quantities (F32@unit, F64@unit), I32, BOOL, ENUMs, POOL<T, N>, LIST<T>."""
 
 from dataclasses import dataclass
 
@@ -27,6 +27,19 @@ class Bool:
 
 
 @dataclass(frozen=True, slots=True)
+class Enum:
+    """An ENUM of a module: its values are the indices 0, 1, ... of `members`; only `==`, `!=` and
+    assignment apply (docs/language.md, "ENUM")."""
+
+    module: str  # the declaring module's name (dotted for an imported module)
+    name: str
+    members: tuple[str, ...]
+
+    def __str__(self) -> str:
+        return self.name
+
+
+@dataclass(frozen=True, slots=True)
 class Pool:
     element: "Scalar"
     size: int
@@ -52,8 +65,8 @@ class Error:
         return "<error>"
 
 
-Scalar = Float | Int | Bool
-Type = Float | Int | Bool | Pool | List | Error
+Scalar = Float | Int | Bool | Enum
+Type = Float | Int | Bool | Enum | Pool | List | Error
 
 F32 = Float(32)
 F64 = Float(64)

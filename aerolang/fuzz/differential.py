@@ -21,7 +21,7 @@ from aerolang.compiler import compile_source
 from aerolang.ir import nodes
 from aerolang.ir.floats import to_binary32
 from aerolang.ir.interpreter import Instance, Interpreter, InterpreterError
-from aerolang.ir.types import Bool, Float, Int, Pool
+from aerolang.ir.types import Bool, Enum, Float, Int, Pool
 from aerolang.toolchain.generated import import_file
 
 ENGINES = ("py", "c-O0", "c-O2")
@@ -90,6 +90,8 @@ class Unavailable(Exception):
 def random_value(rng: random.Random, t):
     if isinstance(t, Bool):
         return rng.random() < 0.5
+    if isinstance(t, Enum):
+        return rng.randrange(len(t.members))
     if isinstance(t, Int):
         return rng.choice(SPECIAL_INTS) if rng.random() < 0.1 else rng.randint(-200, 200)
     x = (

@@ -16,11 +16,14 @@ from aerolang.fuzz.unitmodel import BUILTIN_ATOMS, ONE, RESCALE_GROUPS, GUnit, M
 
 @dataclass(frozen=True, slots=True)
 class Ty:
-    kind: str  # "F", "I" or "B"
+    kind: str  # "F", "I", "B" or "E" (an ENUM)
     bits: int = 0
     unit: GUnit = ONE
+    members: tuple[str, ...] = ()  # an ENUM's name, then its enumerators
 
     def spell(self) -> str:
+        if self.kind == "E":
+            return self.members[0]
         if self.kind == "I":
             return "I32"
         if self.kind == "B":
@@ -127,6 +130,7 @@ class ProgramGenerator:
         self.counter = 0
         self.lines: list[str] = []
         self.consts: list[Var] = []
+        self.enums: list[Ty] = []
         self.const_names: set[str] = set()
         self.meanings: dict[GUnit, Meaning] = {}
         self.mutations: list[Mutation] | None = (
@@ -148,7 +152,7 @@ class ProgramGenerator:
         return m
 
     def same(self, a: Ty, b: Ty) -> bool:
-        if a.kind != b.kind or a.bits != b.bits:
+        if a.kind != b.kind or a.bits != b.bits or a.members != b.members:
             return False
         return a.kind != "F" or self.meaning(a.unit) == self.meaning(b.unit)
 
@@ -164,9 +168,13 @@ class ProgramGenerator:
 
     def scalar_ty(self) -> Ty:
         r = self.rng.random()
+        if self.enums and r < 0.06:
+            return self.rng.choice(self.enums)
         return I32 if r < 0.2 else BOOL if r < 0.27 else self.float_ty()
 
     def literal(self, ty: Ty) -> Expr:
+        if ty.kind == "E":
+            return Expr(f"{ty.members[0]}.{self.rng.choice(ty.members[1:])}", False)
         if ty.kind == "I":
             text = self.rng.choice(INT_LITERALS)
             return Expr(f"(-{text})" if self.chance(0.2) else text, True)
@@ -206,6 +214,8 @@ class ProgramGenerator:
         out.append(f"MODULE fz{self.seed}")
         self.unit_declarations()
         self.palette = self.make_palette()
+        if self.chance(0.4):
+            self.enum_declarations()
         for _ in range(rng.randint(0, 3)):
             self.const_decl()
         comps: list[CompInfo] = []
@@ -234,6 +244,14 @@ class ProgramGenerator:
         if self.chance(0.3):
             self.lines.append("UNIT fps = ft/s")
             self.atoms["fps"] = self.atoms["ft"] * self.atoms["s"] ** Fraction(-1)
+
+    def enum_declarations(self) -> None:
+        words = ("IDLE", "ARMED", "RUN", "HOLD", "TRIP", "DONE")
+        for _ in range(self.rng.randint(1, 2)):
+            name = self.fresh("Mode")
+            members = tuple(self.rng.sample(words, k=self.rng.randint(2, len(words))))
+            self.lines.append(f"ENUM {name} = {' | '.join(members)}")
+            self.enums.append(Ty("E", members=(name, *members)))
 
     def make_palette(self) -> list[GUnit]:
         g = GUnit.of
@@ -649,6 +667,8 @@ class Body:
             return self.float_expr(ty, depth + 1)
         if ty.kind == "I":
             return self.int_expr(depth + 1)
+        if ty.kind == "E":  # only == != and assignment apply to an ENUM
+            return self.leaf(ty)
         return self.bool_expr(depth + 1)
 
     def leaf(self, ty: Ty) -> Expr:
@@ -909,9 +929,8 @@ class Body:
             if ty.kind == "B":
                 ty = I32
             a, b = self.expr(ty, depth), self.expr(ty, depth)
-            return Expr(
-                f"({a.text} {rng.choice(('<', '<=', '>', '>=', '==', '!='))} {b.text})", False
-            )
+            ops = ("==", "!=") if ty.kind == "E" else ("<", "<=", ">", ">=", "==", "!=")
+            return Expr(f"({a.text} {rng.choice(ops)} {b.text})", False)
         if choice in ("and", "or"):
             return Expr(
                 f"({self.expr(BOOL, depth).text} {choice.upper()} {self.expr(BOOL, depth).text})",

@@ -18,7 +18,7 @@ from aerolang.backends.c.literals import c_type
 from aerolang.backends.c.operands import operands
 from aerolang.backends.python.emit import ModuleEmitter
 from aerolang.ir import nodes
-from aerolang.ir.types import Bool, Float, Int, Pool
+from aerolang.ir.types import Bool, Enum, Float, Int, Pool
 from aerolang.ir.walk import instructions
 
 CALM_FRACTION = 0.8
@@ -100,6 +100,8 @@ class Xorshift32:
         """The next input of type t (the C harness's gen_* functions do the same draws)."""
         if isinstance(t, Bool):
             return (self.next() & 1) == 1
+        if isinstance(t, Enum):
+            return self.next() % len(t.members)
         if isinstance(t, Int) and small:
             return int(self.next() % 21) - 10
         if isinstance(t, Int):
@@ -223,7 +225,7 @@ def _values(comp, comps, symbols, py, kinds, recurse, c_prefix="", py_prefix=())
 def token(value, t: nodes.Scalar) -> str:
     if isinstance(t, Bool):
         return "1" if value else "0"
-    if isinstance(t, Int):
+    if isinstance(t, (Int, Enum)):
         return format(value & 0xFFFFFFFF, "08x")
     if value != value:
         return "nan"
@@ -347,12 +349,16 @@ def _proc_calls(s: Subject, cs: sym.ComponentSymbols, target: str) -> list[str]:
 def _generator(t: nodes.Scalar, small: bool = False) -> str:
     if isinstance(t, Bool):
         return "gen_bool()"
+    if isinstance(t, Enum):
+        return f"({c_type(t)})(next_u32() % {len(t.members)}U)"
     if isinstance(t, Int):
         return "gen_small_i32()" if small else "gen_i32()"
     return f"gen_f{t.bits}(wild)"
 
 
 def _printer(t: nodes.Scalar, expr: str) -> str:
+    if isinstance(t, Enum):
+        return f"put_i32((int32_t){expr})"
     return {
         "bool": f"put_bool({expr})",
         "int32_t": f"put_i32({expr})",

@@ -23,6 +23,7 @@ from pathlib import Path
 
 from aerolang.backends.c import emit
 from aerolang.backends.c import symbols as sym
+from aerolang.backends.c.literals import c_type, enum_storage
 from aerolang.backends.python.emit import ModuleEmitter
 from aerolang.backends.python.runtime import PoolIndexError
 from aerolang.compiler import compile_source
@@ -119,6 +120,7 @@ def _cdef(module: nodes.Module) -> str:
     symbols = sym.build(module)
     comps = {c.name: c for c in module.components}
     lines = [CDEF_TYPES]
+    lines += [f"typedef {enum_storage(t)} {c_type(t)};" for t in module.enums]
     for name in emit.dependency_order(module):
         struct = emit.component_struct(comps[name], symbols, comps)  # the header's own layout
         lines += [

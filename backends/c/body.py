@@ -28,7 +28,7 @@ from aerolang.backends.c.operands import operands
 from aerolang.backends.c.symbols import ComponentSymbols, ModuleSymbols
 from aerolang.ir import nodes
 from aerolang.ir.semantics import i32_from_float, wrap_i32
-from aerolang.ir.types import Bool, Error, Float, Int, Pool
+from aerolang.ir.types import Bool, Enum, Error, Float, Int, Pool
 from aerolang.ir.walk import instructions, loop_breaks
 
 INDENT = "    "
@@ -438,7 +438,7 @@ class BodyWriter:
             a, b = self.simple(i.left), self.simple(i.right)
         else:
             a, b = self.val(i.left), self.val(i.right)
-        if isinstance(t, (Int, Bool)) and i.op in COMPARE_OPS and a.text == b.text:
+        if isinstance(t, (Int, Bool, Enum)) and i.op in COMPARE_OPS and a.text == b.text:
             # x == x of an I32 or BOOL (pure operands) is a constant, and gcc -Wall -Werror
             # refuses the self-comparison
             return Expr("true" if i.op in ("eq", "le", "ge") else "false", False)

@@ -11,13 +11,19 @@ from pathlib import Path
 from aerolang.backends.c import symbols as sym
 from aerolang.backends.c import text
 from aerolang.backends.c.body import INDENT, BodyWriter
-from aerolang.backends.c.literals import c_type, const_literal, zero_literal
+from aerolang.backends.c.literals import (
+    c_type,
+    const_literal,
+    enum_constant,
+    enum_storage,
+    zero_literal,
+)
 from aerolang.backends.c.names import mangle_all
 from aerolang.backends.c.operands import operands
 from aerolang.backends.output import write_files
 from aerolang.backends.templating import render
 from aerolang.ir import contracts, interface, nodes
-from aerolang.ir.types import Pool
+from aerolang.ir.types import Enum, Pool
 from aerolang.ir.walk import instructions
 
 from aerolang import __version__
@@ -149,6 +155,7 @@ def generate(module: nodes.Module, check_contracts: bool = False) -> tuple[str, 
     header = render(
         "c/templates/module.h.j2",
         **common,
+        enums=[enum_definition(t) for t in module.enums],
         guard=symbols.guard,
         runtime_version=runtime_version(),
         structs=structs,
@@ -185,6 +192,24 @@ def _clauses(module: nodes.Module) -> list[nodes.Clause]:
         for p in comp.procs:
             found += p.clauses
     return sorted(found, key=lambda c: c.id)
+
+
+ENUM_CONSTANTS = "DEV-C004 an ENUM's type and every enumerator are named for the integrator"
+
+
+def enum_definition(t: Enum) -> dict:
+    """An ENUM as a fixed-width unsigned type and one named constant per enumerator (not a C
+    enum, whose size the compiler chooses)."""
+    name = c_type(t)
+    return {
+        "comment": f"ENUM {t.name} = {' | '.join(t.members)}",
+        "typedef": f"typedef {enum_storage(t)} {name};",
+        "suppress_type": f"/* cppcheck-suppress misra-c2012-2.3 ; {ENUM_CONSTANTS} */",
+        "suppress": f"/* cppcheck-suppress misra-c2012-2.5 ; {ENUM_CONSTANTS} */",
+        "constants": [
+            f"#define {enum_constant(t, k)} (({name}){k}U)" for k in range(len(t.members))
+        ],
+    }
 
 
 def dependency_order(module: nodes.Module) -> list[str]:

@@ -5,7 +5,7 @@ from fractions import Fraction
 
 from aerolang.ir import nodes
 from aerolang.ir.floats import round_binary32, round_binary64
-from aerolang.ir.types import Bool, Float, Int, Pool, Type
+from aerolang.ir.types import Bool, Enum, Float, Int, Pool, Type
 
 
 def c_type(t: Type) -> str:
@@ -18,7 +18,24 @@ def c_type(t: Type) -> str:
         return "int32_t"
     if isinstance(t, Bool):
         return "bool"
+    if isinstance(t, Enum):
+        return f"{enum_prefix(t)}_t"
     raise ValueError(f"the C backend has no type for {t}")
+
+
+def enum_prefix(t: Enum) -> str:
+    """`<module>_<Enum>`: the module's whole dotted name, so two modules' ENUMs never collide."""
+    return f"{t.module.replace('.', '_')}_{t.name}"
+
+
+def enum_constant(t: Enum, index: int) -> str:
+    return f"{enum_prefix(t)}_{t.members[index]}"
+
+
+def enum_storage(t: Enum) -> str:
+    """The fixed-width unsigned integer that holds every value of the ENUM."""
+    n = len(t.members)
+    return "uint8_t" if n <= 1 << 8 else "uint16_t" if n <= 1 << 16 else "uint32_t"
 
 
 def rounded(value: Fraction | int | float, bits: int) -> float:
@@ -75,6 +92,8 @@ def const_literal(c: nodes.Const) -> str:
         return int_literal(int(c.value))
     if isinstance(t, Float):
         return float_literal(rounded(c.value, t.bits), t.bits)
+    if isinstance(t, Enum):
+        return enum_constant(t, int(c.value))
     raise ValueError(f"the C backend has no constant of type {t}")
 
 

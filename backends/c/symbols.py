@@ -9,6 +9,8 @@ fields and locals are mangled by names.py. A PROC that never touches its compone
 from dataclasses import dataclass
 from math import lcm
 
+from aerolang.backends.c.literals import c_type as c_type_of
+from aerolang.backends.c.literals import enum_constant
 from aerolang.backends.c.names import is_reserved, mangle_all
 from aerolang.backends.c.operands import operands
 from aerolang.ir import nodes
@@ -141,6 +143,10 @@ def build(module: nodes.Module) -> ModuleSymbols:
     # the runtime's own guards (AERO_RT_H, AERO_MATH_H, ...).
     guard = f"AERO_GEN_{module.name}_H"
     module_init = claim(f"{prefix}_init", "the module's init function", module.span)
+    for t in module.enums:
+        claim(c_type_of(t), f"the type of ENUM {t.name}", module.span)
+        for k, member in enumerate(t.members):
+            claim(enum_constant(t, k), f"the enumerator {t.name}.{member}", module.span)
     spec_names = {}
     for comp in module.components:
         base = f"{prefix}_{comp.name}"

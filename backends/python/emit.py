@@ -14,12 +14,12 @@ from aerolang.backends.output import write_files
 from aerolang.backends.python import runtime
 from aerolang.backends.python.body import BodyEmitter, instr_operands, temp_uses
 from aerolang.backends.python.names import PYTHON_KEYWORDS, Scope, python_name
-from aerolang.backends.python.operators import Printer
+from aerolang.backends.python.operators import Printer, enum_member
 from aerolang.backends.python.text import comment, string
 from aerolang.backends.templating import render
 from aerolang.ir import contracts, interface, nodes, portable_math
 from aerolang.ir.passes.bounds import IndexRanges as Ranges
-from aerolang.ir.types import Bool, Float, Int, List, Pool
+from aerolang.ir.types import Bool, Enum, Float, Int, List, Pool
 from aerolang.ir.walk import instructions
 
 RUNTIME_MODULE = "aerolang.backends.python.runtime"
@@ -87,7 +87,9 @@ class ModuleEmitter:
         # The file name only: the output must not depend on the directory it was compiled from.
         self.source_name = Path(module.source_path).name
         self.used: set[str] = set()
-        self.module_scope = Scope(GENERATED_NAMES)
+        self.module_scope = Scope(GENERATED_NAMES | {"IntEnum"})
+        for t in module.enums:
+            self.module_scope.add(t.name)
         for c in module.consts:
             self.module_scope.add(c.name)
         for comp in module.components:
@@ -107,6 +109,7 @@ class ModuleEmitter:
 
     # --- the whole file -----------------------------------------------------------------------
     def text(self) -> str:
+        enums = [self.enum_class(t) for t in self.m.enums]
         consts = [self.const_line(c) for c in self.m.consts]
         classes = [self.component(c) for c in self.m.components]
         instances = [
@@ -119,7 +122,8 @@ class ModuleEmitter:
             source=comment(self.source_name),
             module=comment(self.m.name),
             exact=self.exact,
-            imports=self.imports(),
+            imports=_with_enum_import(self.imports()) if enums else self.imports(),
+            enums=enums,
             consts=consts,
             classes=classes,
             instances=instances,
@@ -145,11 +149,20 @@ class ModuleEmitter:
             local_name=local_name,
             field_path=lambda ref: self.field_path(comp, ref),
             const_name=lambda n: self.module_scope[n],
+            enum_class=lambda n: self.module_scope[n],
             proc_method=lambda call: self.proc_path(comp, call),
             const_value=lambda name: self.const_values[name],
             fits_i32=lambda instr: ranges.of_instr(instr, 0) is not None,
             in_range=lambda index, size: _unchecked_index(ranges, index, size, comp.embedded),
         )
+
+    def enum_class(self, t: Enum) -> dict:
+        """An ENUM as an IntEnum: its values are 0, 1, ... as in C and the interpreter."""
+        return {
+            "name": self.module_scope[t.name],
+            "doc": f"ENUM {t.name} = {' | '.join(t.members)}",
+            "members": [(enum_member(t, m), k) for k, m in enumerate(t.members)],
+        }
 
     def const_line(self, c: nodes.ConstDef) -> str:
         value = self.scratch().literal(c.value).text
@@ -284,7 +297,7 @@ class ModuleEmitter:
 
     def scratch(self) -> Printer:
         """A Printer for constants outside any body (defaults, CONSTs, instance arguments)."""
-        return Printer(self.exact, self.used)
+        return Printer(self.exact, self.used, enum_class=lambda n: self.module_scope[n])
 
     def init_lines(self, comp: nodes.Component) -> list[str]:
         names = self.names[comp.name]
@@ -298,7 +311,12 @@ class ModuleEmitter:
             elif f.kind == "PARAM":
                 lines.append(f"self.{name} = {name}{note}")
             else:
-                value = literal.literal(f.init).text if f.init is not None else _zero(f.type)
+                init = (
+                    f.init
+                    if f.init is not None or not isinstance(f.type, Enum)
+                    else nodes.Const(0, f.type)
+                )
+                value = literal.literal(init).text if init is not None else _zero(f.type)
                 lines.append(f"self.{name} = {value}{note}")
         for inst in comp.instances:
             lines.append(
@@ -534,6 +552,11 @@ def _seconds(value: Fraction) -> str:
     return f"{'-' if value < 0 else ''}{number} s"
 
 
+def _with_enum_import(imports: list[str]) -> list[str]:
+    """The standard library's import first, in its own group (isort's order)."""
+    return ["from enum import IntEnum"] + ([""] + imports if imports else [])
+
+
 def _annotation(t) -> str:
     if isinstance(t, Float):
         return "float"
@@ -541,6 +564,8 @@ def _annotation(t) -> str:
         return "int"
     if isinstance(t, Bool):
         return "bool"
+    if isinstance(t, Enum):
+        return "int"  # an IntEnum value, or the plain int of one
     return "object"
 
 

@@ -7,10 +7,11 @@ import math
 from dataclasses import dataclass
 from fractions import Fraction
 
+from aerolang.backends.python.names import python_name
 from aerolang.ir import nodes
 from aerolang.ir.floats import round_binary32, round_binary64
 from aerolang.ir.magnitude import Magnitude
-from aerolang.ir.types import Bool, Float, Int, Pool
+from aerolang.ir.types import Bool, Enum, Float, Int, Pool
 
 # Python precedence, loosest first.
 OR, AND, NOT, CMP, ADD, MUL, UNARY, ATOM = 3, 4, 5, 6, 11, 12, 13, 16
@@ -65,6 +66,11 @@ def own_events(instr, key) -> list:
     return []
 
 
+def enum_member(t: Enum, member: str) -> str:
+    """The IntEnum member of an enumerator: its name, unless Python or Enum reserves it."""
+    return python_name(member, {"name", "value"} | {"mro"})
+
+
 def factor_value(factor: Magnitude, bits: int, exact: bool) -> float:
     """A TO factor: the exact scale rounded once to the operand's precision (binary32 for an F32
     operand under --exact; in the default mode F32 computes in binary64)."""
@@ -87,6 +93,7 @@ class Printer:
         local_name=None,
         field_path=None,
         const_name=None,
+        enum_class=None,
         proc_method=None,
         const_value=None,
         fits_i32=None,
@@ -97,6 +104,7 @@ class Printer:
         self.local_name = local_name
         self.field_path = field_path
         self.const_name = const_name
+        self.enum_class = enum_class or (lambda name: name)
         self.proc_method = proc_method
         self.const_value = const_value or (lambda name: None)
         self.fits_i32 = fits_i32 or (lambda instr: False)
@@ -120,6 +128,8 @@ class Printer:
             return Expr("True" if c.value else "False", ATOM)
         if isinstance(t, Int):
             return Expr(str(c.value), ATOM if c.value >= 0 else UNARY)
+        if isinstance(t, Enum):
+            return Expr(f"{self.enum_class(t.name)}.{enum_member(t, t.members[c.value])}", ATOM)
         assert isinstance(t, Float)  # code is generated for programs without errors
         return self.float_literal(float_const(c.value, t.bits, self.exact))
 

@@ -6,7 +6,7 @@ from aerolang.ir import builtins, nodes
 from aerolang.ir.context import ProcSig
 from aerolang.ir.lowering.host import LoweringHost
 from aerolang.ir.lowering.literals import precision_only
-from aerolang.ir.types import ERROR, I32, Error, Float, Int, List, Pool, Type
+from aerolang.ir.types import ERROR, I32, Enum, Error, Float, Int, List, Pool, Type
 from aerolang.ir.unify import solve_unit_variables
 from aerolang.ir.units import Unit
 
@@ -211,6 +211,9 @@ class CallLowering(LoweringHost):
                 )  # an I32 context cannot make sqrt(4) integral: that is a type error later
             for i, x in enumerate(exprs):
                 values[i] = self.expr(x, arg_hint)
+        enum_arg = next((v.type for v in values if isinstance(v.type, Enum)), None)
+        if enum_arg is not None:
+            return self.enum_misuse(f"{e.func}() of", enum_arg, e.span)
         args = [builtins.Arg(v.type, x.span, self.text(x.span)) for v, x in zip(values, exprs)]
 
         def unit_check(code, a, b, what):

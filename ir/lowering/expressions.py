@@ -17,7 +17,7 @@ from aerolang.ir.lowering.literals import (
 from aerolang.ir.lowering.symbols import Symbol
 from aerolang.ir.numbers import literal_value
 from aerolang.ir.semantics import I32_MAX, I32_MIN
-from aerolang.ir.types import BOOL, ERROR, I32, Bool, Error, Float, Int, List, Pool, Type
+from aerolang.ir.types import BOOL, ERROR, I32, Bool, Enum, Error, Float, Int, List, Pool, Type
 from aerolang.ir.units import ONE, format_unit
 
 from aerolang.diagnostics import help_, note
@@ -115,6 +115,8 @@ class ExpressionLowering(LoweringHost):
             sym = self.lookup(e.base.name)
             if sym is not None and self.m.record is not None:
                 self.m.record.names.append((e.base.span, e.base.name, sym))
+            if sym is None and e.base.name in self.m.enums:
+                return self.enumerator(e), None
             if sym is None or sym.kind != "instance":
                 self._not_an_instance(e.base, sym)
                 return None, None
@@ -134,6 +136,15 @@ class ExpressionLowering(LoweringHost):
         sym = self.lookup(e.name)
         if sym is not None and self.m.record is not None:
             self.m.record.names.append((e.span, e.name, sym))
+        if sym is None and e.name in self.m.enums:
+            enum = self.m.enums[e.name][0]
+            self.error(
+                "E0203",
+                f"'{e.name}' is an ENUM type, not a value",
+                e.span,
+                help_(f"its values are {', '.join(f'{e.name}.{m}' for m in enum.members)}"),
+            )
+            return None, None
         if sym is None:
             self._undefined(e.name, e.span)
             return None, None
@@ -154,6 +165,21 @@ class ExpressionLowering(LoweringHost):
             )
             return None, None
         return sym.operand, sym
+
+    def enumerator(self, e: ast.Member) -> nodes.Const | None:
+        """`Mode.A`: the constant of that enumerator (None after E0207 for an unknown one)."""
+        enum, where = self.m.enums[e.base.name]
+        if e.member in enum.members:
+            return nodes.Const(enum.members.index(e.member), enum)
+        close = difflib.get_close_matches(e.member, list(enum.members), n=1)
+        self.error(
+            "E0207",
+            f"ENUM {enum.name} has no enumerator '{e.member}'",
+            e.member_span,
+            note(f"{enum.name} is {' | '.join(enum.members)}", where),
+            *([help_(f"did you mean '{enum.name}.{close[0]}'?")] if close else []),
+        )
+        return None
 
     def _not_an_instance(self, base: ast.Name, sym: Symbol | None) -> None:
         if sym is None:
@@ -218,6 +244,8 @@ class ExpressionLowering(LoweringHost):
         x = self.expr(e.operand, hint)
         if isinstance(x.type, Error):
             return x
+        if isinstance(x.type, Enum):
+            return self.enum_misuse("'-' on", x.type, e.span)
         if not isinstance(x.type, (Float, Int)):
             self.error("E0203", f"'-' takes a number, but this is {x.type}", e.operand.span)
             return nodes.Const(0, ERROR)
@@ -266,6 +294,8 @@ class ExpressionLowering(LoweringHost):
         lt, rt = left.type, right.type
         if op in ("==", "!=") and isinstance(lt, Bool) and isinstance(rt, Bool):
             return BOOL
+        if isinstance(lt, Enum) or isinstance(rt, Enum):
+            return self.enum_comparison(e, op, lt, rt)
         for t, side in ((lt, e.left), (rt, e.right)):
             if not isinstance(t, (Float, Int)):
                 self.error(
@@ -295,6 +325,44 @@ class ExpressionLowering(LoweringHost):
             return ERROR
         return BOOL if op in COMPARE else lt
 
+    def enum_comparison(self, e: ast.Binary, op: str, lt: Type, rt: Type) -> Type:
+        """Values of one ENUM compare with == and !=; nothing else applies to them (E0207)."""
+        if op in ("==", "!=") and lt == rt:
+            return BOOL
+        if op in ("==", "!=") and isinstance(lt, Enum) and isinstance(rt, Enum):
+            self.error(
+                "E0207",
+                f"values of two ENUMs compared: {lt.name} and {rt.name}",
+                e.op_span,
+                note(f"'{self.text(e.left.span)}' is {lt}", e.left.span),
+                note(f"'{self.text(e.right.span)}' is {rt}", e.right.span),
+            )
+        elif op in ("==", "!="):
+            enum, other = (lt, rt) if isinstance(lt, Enum) else (rt, lt)
+            self.error(
+                "E0207",
+                f"an ENUM {enum.name} compared with {other}",
+                e.op_span,
+                help_(f"compare it with one of its values: {enum.name}.{enum.members[0]}, ..."),
+            )
+        else:
+            enum = lt if isinstance(lt, Enum) else rt
+            self.error(
+                "E0207",
+                f"'{op}' on an ENUM ({enum.name}): only == and != apply to enumerations",
+                e.op_span,
+                help_("an ENUM has no order and no arithmetic; compare it with == or !="),
+            )
+        return ERROR
+
+    def enum_misuse(self, what: str, t: Enum, span: Span) -> nodes.Const:
+        self.error(
+            "E0207",
+            f"{what} an ENUM ({t.name}): only ==, != and assignment apply to enumerations",
+            span,
+        )
+        return nodes.Const(0, ERROR)
+
     def power(self, e: ast.Power, hint: Type | None) -> nodes.Operand:
         base = self.expr(e.base, precision_only(hint))
         exponent = self.m.constant_rational(e.exponent)
@@ -318,6 +386,8 @@ class ExpressionLowering(LoweringHost):
             return nodes.Const(0, ERROR)
         if isinstance(base.type, Error):
             return base
+        if isinstance(base.type, Enum):
+            return self.enum_misuse("'^' on", base.type, e.span)
         if isinstance(base.type, Int):
             if exponent.denominator != 1 or exponent < 0:
                 self.error(
@@ -389,6 +459,8 @@ class ExpressionLowering(LoweringHost):
         x = self.expr(e.operand, precision_only(hint))
         if target is None or isinstance(x.type, Error):
             return nodes.Const(0, ERROR)
+        if isinstance(x.type, Enum):
+            return self.enum_misuse("TO on", x.type, e.span)
         if not isinstance(x.type, Float):
             self.error(
                 "E0203", f"TO converts a float quantity, but this is {x.type}", e.operand.span
@@ -421,6 +493,8 @@ class ExpressionLowering(LoweringHost):
         x = self.expr(e.operand, Float(int(e.kind[1:])) if float_literals else None)
         if isinstance(x.type, Error):
             return x
+        if isinstance(x.type, Enum):
+            return self.enum_misuse(f"{e.kind}() of", x.type, e.span)
         if e.kind == "BOOL":
             self.error(
                 "E0203",

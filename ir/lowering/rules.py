@@ -8,7 +8,7 @@ from aerolang.frontend import ast
 from aerolang.ir import nodes
 from aerolang.ir.lowering.host import LoweringHost
 from aerolang.ir.lowering.symbols import Symbol
-from aerolang.ir.types import Error, Float, Int, List, Pool, Type
+from aerolang.ir.types import Enum, Error, Float, Int, List, Pool, Type
 from aerolang.ir.units import Unit, format_unit
 
 from aerolang.diagnostics import Note, help_, note
@@ -162,6 +162,21 @@ class TypingRules(LoweringHost):
                     *self.expression_note(value_ast),
                 )
             return False
+        if isinstance(vt, Enum) and vt == target:
+            return True
+        if isinstance(vt, Enum) or isinstance(target, Enum):
+            self.error(
+                "E0207",
+                f"{target_desc} is {_enum_kind(target)} but the value is {_enum_kind(vt)}",
+                span,
+                *notes(),
+                *(
+                    [help_(f"assign one of its values: {target.name}.{target.members[0]}, ...")]
+                    if isinstance(target, Enum)
+                    else []
+                ),
+            )
+            return False
         if type(vt) is type(target) and not isinstance(vt, (Pool, List)):
             return True
         self.error(
@@ -192,6 +207,10 @@ class TypingRules(LoweringHost):
         if isinstance(target, Int) and isinstance(vt, Float):
             return [help_(f"truncate explicitly: I32({text})")]
         return []
+
+
+def _enum_kind(t: Type) -> str:
+    return f"the ENUM {t.name}" if isinstance(t, Enum) else str(t)
 
 
 def _kind(t: Type) -> str:
