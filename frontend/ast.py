@@ -368,6 +368,29 @@ class ProcDecl:
 
 
 @dataclass(frozen=True, slots=True)
+class TablePoints:
+    """`[e1, e2, ...][unit]`: the entries of one side of a TABLE (no unit: dimensionless)."""
+
+    entries: tuple["Expr", ...]
+    unit: UnitExpr | None
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class TableDecl:
+    """`TABLE name(x: T) -> R = [x1, ...][u] -> [y1, ...][v]` (a component member)."""
+
+    name: str
+    name_span: Span
+    arg: str
+    arg_type: TypeExpr
+    result_type: TypeExpr
+    breakpoints: TablePoints
+    values: TablePoints
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
 class LoopDecl:
     name: str
     name_span: Span
@@ -387,7 +410,7 @@ class ComponentDecl:
     name: str
     name_span: Span
     annotations: tuple[Annotation, ...]
-    members: tuple[FieldDecl | InstanceDecl | ProcDecl | LoopDecl | Clause, ...]
+    members: tuple[FieldDecl | InstanceDecl | ProcDecl | LoopDecl | TableDecl | Clause, ...]
     span: Span
 
 

@@ -134,6 +134,25 @@ class AstBuilder:
     def proc_param(self, span, name, type_):
         return ast.ProcParam(_ident(name), type_, _upto(span, type_))
 
+    def table_decl(self, span, name, arg, arg_type, result_type, breakpoints, values):
+        return ast.TableDecl(
+            _ident(name),
+            name.span,
+            _ident(arg),
+            arg_type,
+            result_type,
+            breakpoints,
+            values,
+            _upto(span, values),
+        )
+
+    def table_points(self, span, *children):
+        *entries, unit = children
+        return ast.TablePoints(tuple(entries), unit, span)
+
+    def table_unit(self, span, unit):
+        return unit
+
     def loop_decl(self, span, name, period, *body):
         return ast.LoopDecl(_ident(name), name.span, period, tuple(body), _upto(span, period))
 

@@ -59,6 +59,7 @@ class ComponentInfo:
     instances: dict[str, tuple[str, ast.InstanceDecl]] = field(default_factory=dict)
     procs: dict[str, ProcSig] = field(default_factory=dict)
     loops: dict[str, ast.LoopDecl] = field(default_factory=dict)
+    tables: dict[str, "nodes.TableDef | None"] = field(default_factory=dict)  # None: had errors
 
     def symbol(self, name: str):
         from aerolang.ir.lowering import Symbol

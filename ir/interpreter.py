@@ -21,6 +21,7 @@ from aerolang.ir.semantics import (
     i32_arith,
     i32_from_float,
     portable_function,
+    table_lookup,
     wrap_i32,
 )
 from aerolang.ir.types import Bool, Enum, Float, Int, List, Pool, Type
@@ -219,6 +220,10 @@ class Interpreter:
                 )
             case nodes.Cast(dest=d, operand=a):
                 frame.temps[d.id] = cast(val(a), a.type, d.type)
+            case nodes.Lookup(dest=d, table=name, operand=a):
+                t = next(t for t in frame.instance.component.tables if t.name == name)
+                rounding = to_binary32 if t.result_type.bits == 32 else None
+                frame.temps[d.id] = table_lookup(val(a), t.xs, t.dxs, t.ys, t.dys, rounding)
             case nodes.Call(dest=d, func=func, args=args):
                 frame.temps[d.id] = builtin(func, [val(a) for a in args], args[0].type)
             case nodes.ProcCall(dest=d, path=path, proc=name, args=args):

@@ -7,6 +7,7 @@ from aerolang.ir import nodes
 from aerolang.ir.context import ComponentInfo, FieldInfo, ModuleContext, ParamSig, ProcSig
 from aerolang.ir.lowering import BodyLowerer, Symbol
 from aerolang.ir.lowering.record import LoweringRecord
+from aerolang.ir.lowering.tables import lower_table
 from aerolang.ir.types import ERROR, Enum, Error, Float, List, Pool, Type
 
 from aerolang.diagnostics import Diagnostics, help_, note
@@ -181,6 +182,8 @@ def _collect_members(m: ModuleContext, info: ComponentInfo) -> None:
                 info.procs[member.name] = _signature(m, info, member)
             case ast.LoopDecl():
                 info.loops[member.name] = member
+            case ast.TableDecl():
+                info.tables[member.name] = lower_table(m, member)
 
 
 def _signature(m: ModuleContext, info: ComponentInfo, p: ast.ProcDecl) -> ProcSig:
@@ -227,6 +230,7 @@ def _component(m: ModuleContext, info: ComponentInfo) -> nodes.Component:
         base_tick,
         info.decl.name_span,
         _component_clauses(m, info),
+        tuple(t for t in info.tables.values() if t is not None),
     )
 
 

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from aerolang.ir.magnitude import Magnitude
-from aerolang.ir.types import Enum, Error, Scalar, Type
+from aerolang.ir.types import Enum, Error, Float, Scalar, Type
 
 from aerolang.source import Span
 
@@ -161,6 +161,16 @@ class Store:
 
 
 @dataclass(frozen=True, slots=True)
+class Lookup:
+    """`name(x)` of a TABLE of this component (ir/semantics.py table_lookup says what it gives)."""
+
+    dest: Temp
+    table: str
+    operand: Operand
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
 class Declare:
     """A LET: the local comes into scope here with its first value."""
 
@@ -278,6 +288,7 @@ Instr = (
     | Convert
     | Cast
     | Call
+    | Lookup
     | ProcCall
     | Copy
     | Load
@@ -344,6 +355,24 @@ class Loop:
 
 
 @dataclass(frozen=True, slots=True)
+class TableDef:
+    """A TABLE: breakpoints and values rounded to the table's precision, strictly increasing
+    breakpoints, and the differences of neighbours (`dxs`, `dys`), each one IEEE subtraction of
+    the rounded entries, which the interpolation divides and multiplies by."""
+
+    name: str
+    arg: str
+    arg_type: Float
+    result_type: Float
+    written: str  # `TABLE name(x: F32@kt) -> F32@deg` as declared
+    xs: tuple[float, ...]
+    dxs: tuple[float, ...]
+    ys: tuple[float, ...]
+    dys: tuple[float, ...]
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
 class Component:
     name: str
     embedded: bool
@@ -354,6 +383,7 @@ class Component:
     base_tick_seconds: Fraction | None  # None when the component has no LOOP
     span: Span
     clauses: tuple[Clause, ...] = ()  # REQUIRE, ENSURE and INVARIANT members, in source order
+    tables: tuple[TableDef, ...] = ()  # in source order
 
 
 @dataclass(frozen=True, slots=True)

@@ -46,6 +46,8 @@ def instr_lines(i: nodes.Instr, indent: str) -> list[str]:
             return [f"{indent}{_dest(d)}convert {operand(a)} by {f}"]
         case nodes.Cast(dest=d, operand=a):
             return [f"{indent}{_dest(d)}cast {operand(a)}"]
+        case nodes.Lookup(dest=d, table=t, operand=a):
+            return [f"{indent}{_dest(d)}lookup {t}({operand(a)})"]
         case nodes.Call(dest=d, func=f, args=args):
             return [f"{indent}{_dest(d)}call {f}({', '.join(map(operand, args))})"]
         case nodes.ProcCall(dest=d, path=path, proc=p, args=args):
@@ -145,6 +147,11 @@ def print_module(m: nodes.Module) -> str:
             out.append(f"  {f.kind.lower()} {f.name}: {f.type}{init}")
         for inst in comp.instances:
             out.append(f"  instance {inst.name}: {inst.component}({_args(inst)})")
+        for t in comp.tables:
+            out.append(
+                f"  table {t.name}({t.arg}: {t.arg_type}) -> {t.result_type} = "
+                f"[{', '.join(map(repr, t.xs))}] -> [{', '.join(map(repr, t.ys))}]"
+            )
         for p in comp.procs:
             params = ", ".join(f"{q.name}: {q.type}" for q in p.params)
             generic = f"<{', '.join(p.unit_vars)}>" if p.unit_vars else ""

@@ -1,6 +1,7 @@
 """The run-time semantics (docs/language.md, "Execution model") that are not plain IEEE arithmetic, in one place: the
 constant evaluator uses them, and the Python backend's runtime and the C runtime mirror them."""
 
+import bisect
 import math
 
 from aerolang.ir import portable_math
@@ -64,3 +65,25 @@ def float_div(a: float, b: float) -> float:
 def portable_function(name: str):
     """AeroLang's own implementation of a function (docs/language.md, "Execution model"): never the platform's libm."""
     return getattr(portable_math, name)
+
+
+def table_lookup(x: float, xs, dxs, ys, dys, round_=None) -> float:
+    """A TABLE at x (docs/language.md, "TABLE"): a NaN gives NaN; at or below the first breakpoint
+    the first value, at or above the last the last value; else, with i the last breakpoint at or
+    below x, `ys[i] + ((x - xs[i]) / dxs[i]) * dys[i]` in this order, every operation rounded by
+    `round_` (to binary32 for an F32 table; None: binary64). Both backends spell this order."""
+    if x != x:
+        return x
+    last = len(xs) - 1
+    if x <= xs[0]:
+        return ys[0]
+    if x >= xs[last]:
+        return ys[last]
+    i = bisect.bisect_right(xs, x) - 1  # the same i as C's scan: xs[i] <= x < xs[i + 1]
+    r = round_ or _unrounded
+    t = r(r(x - xs[i]) / dxs[i])
+    return r(ys[i] + r(t * dys[i]))
+
+
+def _unrounded(x: float) -> float:
+    return x

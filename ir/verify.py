@@ -88,6 +88,12 @@ class _Verifier:
                 self.define(instr, d, temps)
             case nodes.UnOp(dest=d) | nodes.Convert(dest=d) | nodes.Cast(dest=d):
                 self.define(instr, d, temps)
+            case nodes.Lookup(dest=d, table=name, operand=a):
+                self.operand(instr, a, locals_, temps)
+                table = next((t for t in self.comp.tables if t.name == name), None)
+                if table is None or a.type != table.arg_type or d.type != table.result_type:
+                    self.fail(instr, f"lookup of TABLE {name} with {a.type}")
+                self.define(instr, d, temps)
             case nodes.Call(dest=d, args=args):
                 for a in args:
                     self.operand(instr, a, locals_, temps)

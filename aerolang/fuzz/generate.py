@@ -4,7 +4,8 @@ Every expression is generated top-down for a wanted type (precision and unit), s
 well typed by construction under the generator's own unit model (unitmodel.py): components with
 PARAM/INPUT/OUTPUT/STATE, several loops with commensurate periods, PROCs (unit-generic ones too),
 sub-instances, POOLs indexed in ways `@EMBEDDED` accepts (docs/language.md), IF/FOR (and WHILE outside @EMBEDDED) with BREAK,
-TO between scaled units, rational powers, every built-in function, F32, F64 and I32 arithmetic.
+TO between scaled units, rational powers, every built-in function, F32, F64 and I32 arithmetic,
+ENUMs (compared with == and !=) and TABLEs (lookups of increasing breakpoints).
 """
 
 import random
@@ -89,6 +90,7 @@ class CompInfo:
     procs: list[ProcSig] = field(default_factory=list)
     subs: list[tuple[str, "CompInfo"]] = field(default_factory=list)
     embedded: bool = False
+    tables: list[tuple[str, Ty, Ty]] = field(default_factory=list)  # (name, argument, result)
 
 
 LITERALS = (
@@ -330,6 +332,8 @@ class ProgramGenerator:
                 ring = self.fresh("head")
                 info.rings.append((ring, pool.size))
                 out.append(f"  STATE {ring}: I32 = {rng.randrange(pool.size)}")
+        if self.chance(0.35):
+            self.table_decl(info)
         for sub in earlier:
             # The @EMBEDDED rules reach the PROCs an embedded component calls (docs/language.md):
             # a component that is not embedded may loop without bounds, so it is not a sub here.
@@ -348,6 +352,26 @@ class ProgramGenerator:
                 self.loop(info, base * rng.choice((1, 1, 2, 3, 4, 5, 10)))
         out.append("END")
         return info
+
+    def table_decl(self, info: CompInfo) -> None:
+        """A TABLE of 2 to 5 points: increasing breakpoints, any values, each list in its unit."""
+        rng = self.rng
+        arg = self.float_ty()
+        result = Ty("F", arg.bits, self.palette_unit())
+        n = rng.randint(2, 5)
+        xs = sorted(rng.sample((-50, -10, -1, 0, 0.5, 1, 2, 5, 10, 100, 1000), n))
+        ys = [("-" if self.chance(0.2) else "") + rng.choice(LITERALS) for _ in range(n)]
+
+        def points(values, ty: Ty) -> str:
+            suffix = "" if ty.unit.bare else f"[{ty.unit.spell()}]"
+            return f"[{', '.join(str(v) for v in values)}]{suffix}"
+
+        name = self.fresh("tbl")
+        info.tables.append((name, arg, result))
+        self.lines.append(
+            f"  TABLE {name}(x: {arg.spell()}) -> {result.spell()} = "
+            f"{points(xs, arg)} -> {points(ys, result)}"
+        )
 
     def generic_proc(self, info: CompInfo, template: str, bits: int) -> None:
         f = f"F{bits}"
@@ -712,6 +736,10 @@ class Body:
         u, bits = ty.unit, ty.bits
         m = g.meaning(u)
         F = lambda unit: Ty("F", bits, unit)  # noqa: E731
+        tables = [t for t in self.info.tables if g.same(t[2], ty)] if self.info.tables else []
+        if tables and g.chance(0.3):
+            name, arg, _ = rng.choice(tables)
+            return Expr(f"{name}({self.expr(arg, depth).text})", False)
         choice = rng.choice(
             (
                 "add",

@@ -361,6 +361,9 @@ class BodyWriter:
                 self.define(d, self.cast(d, a))
             case nodes.Call():
                 self.define(i.dest, self.call(i))
+            case nodes.Lookup(dest=d, table=name, operand=a):
+                function = self.symbols.components[self.component.name].tables[name]
+                self.define(d, Expr(f"{function}({self.val(a).text})", False))
             case nodes.Load(dest=d, pool=p, index=x, span=span):
                 access = self.index(p, x, span.line)
                 assert isinstance(p.type, Pool)

@@ -16,6 +16,7 @@ from aerolang.backends.c.literals import (
     const_literal,
     enum_constant,
     enum_storage,
+    float_literal,
     zero_literal,
 )
 from aerolang.backends.c.names import mangle_all
@@ -152,6 +153,12 @@ def generate(module: nodes.Module, check_contracts: bool = False) -> tuple[str, 
     ]
     if module.instances:
         functions.append(_module_init(module, symbols))
+    # TABLEs are static functions of the .c file, before the code that calls them
+    functions = [
+        _table(t, symbols.components[c.name].tables[t.name])
+        for c in module.components
+        for t in c.tables
+    ] + functions
     header = render(
         "c/templates/module.h.j2",
         **common,
@@ -286,6 +293,52 @@ def _component_functions(
     if comp.loops:
         out.append(_step(comp, cs))
     return out
+
+
+def _table(t: nodes.TableDef, name: str) -> Function:
+    """The TABLE rule of ir/semantics.py (table_lookup), operation for operation: NaN in gives
+    NaN, the end values held, else y_i + ((x - x_i) / dx_i) * dy_i with i found by a scan of
+    every breakpoint (constant time, one exit)."""
+    ct = c_type(t.arg_type)
+    bits = t.arg_type.bits
+    last = len(t.xs) - 1
+
+    def array(label: str, values: tuple[float, ...]) -> str:
+        items = ", ".join(float_literal(v, bits) for v in values)
+        return f"static const {ct} {label}[{len(values)}] = {{{items}}};"
+
+    body = [
+        array("xs", t.xs),
+        array("dxs", t.dxs),
+        array("ys", t.ys),
+        array("dys", t.dys),
+        f"{ct} y;",
+        f"if (aero_is_nan_f{bits}(x)) {{",
+        f"{INDENT}y = x;",
+        "} else if (x <= xs[0]) {",
+        f"{INDENT}y = ys[0];",
+        f"}} else if (x >= xs[{last}]) {{",
+        f"{INDENT}y = ys[{last}];",
+        "} else {",
+    ]
+    if last == 1:
+        body.append(f"{INDENT}const int32_t i = 0;")
+    else:
+        body += [
+            f"{INDENT}int32_t i = 0;",
+            f"{INDENT}for (int32_t k = 1; k < {last}; k++) {{",
+            f"{INDENT * 2}if (x >= xs[k]) {{",
+            f"{INDENT * 3}i = k;",
+            f"{INDENT * 2}}}",
+            f"{INDENT}}}",
+        ]
+    body += [
+        f"{INDENT}const {ct} t = (x - xs[i]) / dxs[i];",
+        f"{INDENT}y = ys[i] + (t * dys[i]);",
+        "}",
+        "return y;",
+    ]
+    return Function(t.written, f"static {ct} {name}({ct} x)", tuple(INDENT + line for line in body))
 
 
 def _init(comp: nodes.Component, symbols: sym.ModuleSymbols, instantiated: set[str]) -> Function:

@@ -7,7 +7,12 @@ def operands(i: nodes.Instr) -> list[nodes.Operand]:
     match i:
         case nodes.BinOp(left=a, right=b):
             return [a, b]
-        case nodes.UnOp(operand=a) | nodes.Convert(operand=a) | nodes.Cast(operand=a):
+        case (
+            nodes.UnOp(operand=a)
+            | nodes.Convert(operand=a)
+            | nodes.Cast(operand=a)
+            | nodes.Lookup(operand=a)
+        ):
             return [a]
         case nodes.Call(args=args) | nodes.ProcCall(args=args):
             return list(args)

@@ -6,7 +6,7 @@ fields and locals are mangled by names.py. A PROC that never touches its compone
 `self`; one that only reads it takes a pointer to const (MISRA C:2012 rule 8.13).
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from math import lcm
 
 from aerolang.backends.c.literals import c_type as c_type_of
@@ -81,6 +81,7 @@ class ComponentSymbols:
     instances: dict[str, InstanceSymbol]
     checked: bool  # POOL indices checked at run time: the struct has an aero_fault member
     tick_period: int  # 0: no scheduler counter (one loop period); else wrap modulo this
+    tables: dict[str, str] = field(default_factory=dict)  # TABLE name -> its static function
 
     @property
     def empty(self) -> bool:
@@ -176,6 +177,15 @@ def build(module: nodes.Module) -> ModuleSymbols:
             proc_names[(comp.name, proc.name)] = claim(
                 c_name, f"PROC {comp.name}.{proc.name}", proc.span
             )
+    table_names = {}
+    for comp in module.components:
+        for table in comp.tables:
+            c_name = f"{prefix}_{comp.name}_{table.name}"
+            while c_name in owners:
+                c_name += "_"
+            table_names[(comp.name, table.name)] = claim(
+                c_name, f"TABLE {comp.name}.{table.name}", table.span
+            )
     effects = _Effects(module)
     components = {}
     for comp in module.components:
@@ -206,6 +216,7 @@ def build(module: nodes.Module) -> ModuleSymbols:
             {i.name: InstanceSymbol(members[i.name], i.component) for i in comp.instances},
             any(has_checked_access(comp, body) for body in _bodies(comp)),
             tick,
+            {t.name: table_names[(comp.name, t.name)] for t in comp.tables},
         )
     return ModuleSymbols(
         module.name,

@@ -26,6 +26,7 @@ EXPRESSION_INSTRS = (
     nodes.Convert,
     nodes.Cast,
     nodes.Call,
+    nodes.Lookup,
     nodes.Load,
     nodes.ProcCall,
     nodes.Logical,
@@ -56,7 +57,12 @@ def instr_operands(instr) -> tuple:
     match instr:
         case nodes.BinOp(left=a, right=b):
             return (a, b)
-        case nodes.UnOp(operand=a) | nodes.Convert(operand=a) | nodes.Cast(operand=a):
+        case (
+            nodes.UnOp(operand=a)
+            | nodes.Convert(operand=a)
+            | nodes.Cast(operand=a)
+            | nodes.Lookup(operand=a)
+        ):
             return (a,)
         case nodes.Call(args=args) | nodes.ProcCall(args=args):
             return args

@@ -75,6 +75,8 @@ class ComponentNames:
             self.scope.add(inst.name)
         for proc in comp.procs:
             self.scope.add(proc.name)
+        for table in comp.tables:
+            self.scope.add(table.name)
 
     def __getitem__(self, source_name: str) -> str:
         return self.scope[source_name]
@@ -150,6 +152,7 @@ class ModuleEmitter:
             field_path=lambda ref: self.field_path(comp, ref),
             const_name=lambda n: self.module_scope[n],
             enum_class=lambda n: self.module_scope[n],
+            table_method=lambda n: self.names[comp.name][n],
             proc_method=lambda call: self.proc_path(comp, call),
             const_value=lambda name: self.const_values[name],
             fits_i32=lambda instr: ranges.of_instr(instr, 0) is not None,
@@ -216,7 +219,8 @@ class ModuleEmitter:
             ],
             "signature": self.signature(comp),
             "init": self.init_lines(comp),
-            "methods": [self.proc(comp, p) for p in comp.procs]
+            "methods": [self.table(comp, t) for t in comp.tables]
+            + [self.proc(comp, p) for p in comp.procs]
             + [self.loop(comp, loop) for loop in comp.loops],
             "step": self.step(comp),
         }
@@ -383,6 +387,23 @@ class ModuleEmitter:
         if comp.name not in self._ranges:
             self._ranges[comp.name] = Ranges(comp, {c.name: c.value for c in self.m.consts})
         return self._ranges[comp.name]
+
+    def table(self, comp: nodes.Component, t: nodes.TableDef) -> dict:
+        """A TABLE: the shared lookup rule (ir/semantics.py) on its constant entries."""
+        literal = self.scratch()
+        arg = python_name(t.arg, {"self"})
+
+        def floats(values: tuple[float, ...]) -> str:
+            items = [literal.float_literal(v).text for v in values]
+            return f"({items[0]},)" if len(items) == 1 else f"({', '.join(items)})"
+
+        entries = ", ".join(floats(v) for v in (t.xs, t.dxs, t.ys, t.dys))
+        rounding = f", {self.need('f32')}" if self.exact and t.result_type.bits == 32 else ""
+        return {
+            "head": f"def {self.names[comp.name][t.name]}(self, {arg}: float) -> float:",
+            "doc": t.written,
+            "body": [f"return {self.need('table_lookup')}({arg}, {entries}{rounding})"],
+        }
 
     def proc(self, comp: nodes.Component, proc: nodes.Proc) -> dict:
         emitter = self.body_emitter(comp, proc.body, proc.params)

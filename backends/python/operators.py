@@ -94,6 +94,7 @@ class Printer:
         field_path=None,
         const_name=None,
         enum_class=None,
+        table_method=None,
         proc_method=None,
         const_value=None,
         fits_i32=None,
@@ -105,6 +106,7 @@ class Printer:
         self.field_path = field_path
         self.const_name = const_name
         self.enum_class = enum_class or (lambda name: name)
+        self.table_method = table_method
         self.proc_method = proc_method
         self.const_value = const_value or (lambda name: None)
         self.fits_i32 = fits_i32 or (lambda instr: False)
@@ -177,6 +179,8 @@ class Printer:
                 return self.cast(a.type, d.type, args[0])
             case nodes.Call():
                 return self.builtin(instr, args)
+            case nodes.Lookup(table=name):
+                return call(f"self.{self.table_method(name)}", args)
             case nodes.Load(pool=pool, index=index):
                 own = tuple(own_events(instr, key))
                 if self.proved(pool, index):

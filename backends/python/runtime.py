@@ -18,6 +18,7 @@ from aerolang.ir.semantics import (
     floor_div_i32,
     floor_mod_i32,
     i32_from_float,
+    table_lookup,
     wrap_i32,
 )
 
@@ -50,6 +51,7 @@ __all__ = [
     "log",
     "sin",
     "sqrt",
+    "table_lookup",
     "tan",
     "wrap_i32",
 ]

@@ -33,6 +33,8 @@ class CallLowering(LoweringHost):
                 e.func_span,
             )
             return None
+        if e.receiver is None and self.component is not None and e.func in self.component.tables:
+            return self.table_call(e, want_value)
         sig, path = self.find_proc(e)
         if sig is None:
             for a in e.args:
@@ -56,6 +58,46 @@ class CallLowering(LoweringHost):
         dest = self.temp(result_type) if sig.result is not None else None
         self.emit(nodes.ProcCall(dest, path, sig.component, sig.name, tuple(operands), e.span))
         self.calls.append((path, sig.component, sig.name, e.span))
+        return dest
+
+    def table_call(self, e: ast.Call, want_value: bool) -> nodes.Operand:
+        """`name(x)` of a TABLE of this component: one argument of its declared type."""
+        table = self.component.tables[e.func]
+        if not want_value:
+            self.error(
+                "E0203",
+                f"the result of TABLE {e.func}() is not used",
+                e.span,
+                help_("a call on its own line must be a PROC call"),
+            )
+        if len(e.args) != 1 or e.args[0].name is not None:
+            self.error(
+                "E0204",
+                f"TABLE {e.func}() takes 1 positional argument, but {len(e.args)} "
+                f"{'was' if len(e.args) == 1 else 'were'} given",
+                e.span,
+            )
+            for a in e.args:
+                self.expr(a.value, None)
+            return nodes.Const(0, ERROR)
+        arg = e.args[0].value
+        if table is None:  # the declaration had errors, already reported
+            self.expr(arg, None)
+            return nodes.Const(0, ERROR)
+        value = self.expr(arg, table.arg_type)
+        if not self.check_assignable(
+            value,
+            arg,
+            table.arg_type,
+            arg.span,
+            "E0101",
+            f"the argument of TABLE '{table.name}'",
+            lambda: [note(f"declared {table.written}", table.span)],
+            str(table.arg_type),
+        ):
+            return nodes.Const(0, ERROR)
+        dest = self.temp(table.result_type)
+        self.emit(nodes.Lookup(dest, table.name, value, e.span))
         return dest
 
     def find_proc(self, e: ast.Call) -> tuple[ProcSig | None, tuple[str, ...]]:

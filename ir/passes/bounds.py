@@ -4,6 +4,7 @@ code every index must be provably in range by interval reasoning over constants,
 every assigned value are provably in range (docs/language.md, "@EMBEDDED"). Elsewhere a non-constant index is checked
 at run time by the backends."""
 
+import math
 from dataclasses import dataclass
 
 from aerolang.ir import nodes
@@ -62,6 +63,7 @@ class IndexRanges:
         self.local_values: dict[str, list[Assigned]] = {}  # of the entered body
         self.state_values: dict[str, list[Assigned]] = {}
         self.fields = {f.name: f for f in comp.fields}
+        self.tables = {t.name: t for t in comp.tables}
         self.in_progress: set = set()  # locals and STATEs being bounded now (cycle guard)
         self.known: dict = {}  # bounds of locals already worked out, by body
         self.known_states: dict = {}  # and of STATEs
@@ -82,6 +84,7 @@ class IndexRanges:
                     | nodes.Call(dest=d)
                     | nodes.Cast(dest=d)
                     | nodes.Load(dest=d)
+                    | nodes.Lookup(dest=d)
                 ):
                     defs[d.id] = i
                 case nodes.Declare(local=v, value=value):
@@ -205,6 +208,10 @@ class IndexRanges:
                     return None
                 r = {"add": x + y, "sub": x - y, "mul": x * y}[op]
                 return r if -(2**31) <= r.lo and r.hi < 2**31 else None  # no wrap-around
+            case nodes.Cast(dest=d, operand=nodes.Temp(id=t)) if isinstance(
+                d.type, Int
+            ) and isinstance(self.defs.get(t), nodes.Lookup):
+                return self.of_table_index(self.tables[self.defs[t].table])
             case nodes.Call(func="clamp", args=(x, lo, hi)) if isinstance(x.type, Int):
                 # clamp(x, lo, hi) is min(max(x, lo), hi) (docs/language.md): the max rule, then
                 # the min rule; each bound of the result is the same function of the operands'
@@ -224,6 +231,18 @@ class IndexRanges:
                 pick = min if f == "min" else max
                 return Interval(pick(x.lo, y.lo), pick(x.hi, y.hi))
         return None
+
+    @staticmethod
+    def of_table_index(table: nodes.TableDef) -> Interval:
+        """I32() of a TABLE's result: the values lie between the smallest and largest entry, up to
+        the rounding of the interpolation (a relative 2^-20 covers one ulp of binary32), and a
+        NaN argument gives NaN, which I32() makes 0."""
+        low, high = min(table.ys), max(table.ys)
+        margin = 2.0**-20 * max(abs(low), abs(high)) + 2.0**-126
+        if not (math.isfinite(low - margin) and math.isfinite(high + margin)):
+            return Interval(I32_MIN, I32_MAX)
+        lo, hi = math.trunc(low - margin), math.trunc(high + margin)
+        return Interval(max(I32_MIN, min(lo, 0)), min(I32_MAX, max(hi, 0)))  # I32() saturates
 
 
 def check(module: nodes.Module, diags: Diagnostics) -> None:
