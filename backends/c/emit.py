@@ -153,11 +153,20 @@ def generate(module: nodes.Module, check_contracts: bool = False) -> tuple[str, 
     ]
     if module.instances:
         functions.append(_module_init(module, symbols))
-    # TABLEs are static functions of the .c file, before the code that calls them
+    # TABLEs are static functions of the .c file, before the code that calls them; one that is
+    # never called is left out (an unused static function is an error under -Werror)
+    looked_up = {
+        (c.name, i.table)
+        for c in module.components
+        for body in (*(p.body for p in c.procs), *(loop.body for loop in c.loops))
+        for i in instructions(body)
+        if isinstance(i, nodes.Lookup)
+    }
     functions = [
         _table(t, symbols.components[c.name].tables[t.name])
         for c in module.components
         for t in c.tables
+        if (c.name, t.name) in looked_up
     ] + functions
     header = render(
         "c/templates/module.h.j2",
