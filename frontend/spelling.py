@@ -41,4 +41,6 @@ def type_text(t: ast.TypeExpr, pool_size: int | None = None) -> str:
             return f"POOL<{type_text(element)}, {'?' if pool_size is None else pool_size}>"
         case ast.ListType(element=element):
             return f"LIST<{type_text(element)}>"
+        case ast.NamedType(name=name):
+            return name
     raise AssertionError(t)

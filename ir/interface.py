@@ -26,7 +26,7 @@ from typing import Any, TypeGuard
 from aerolang.ir import nodes
 from aerolang.ir.floats import round_binary32, round_binary64
 from aerolang.ir.magnitude import PI, Magnitude
-from aerolang.ir.types import Bool, Float, Int, List, Pool, Type
+from aerolang.ir.types import Bool, Enum, Float, Int, List, Pool, Type
 from aerolang.ir.units import BASE_SYMBOLS, Unit, format_dimension, format_unit
 
 SCHEMA_NAME = "aerolang-interface"
@@ -260,7 +260,9 @@ def _initial(f: nodes.Field, element: Type) -> Any:
     if f.init is None:
         if f.kind == "PARAM" and not isinstance(f.type, (Pool, List)):
             return None
-        return False if isinstance(element, Bool) else 0 if isinstance(element, Int) else 0.0
+        return (
+            False if isinstance(element, Bool) else 0 if isinstance(element, (Int, Enum)) else 0.0
+        )
     return _value(f.init.value, element)
 
 

@@ -124,7 +124,7 @@ class ModuleEmitter:
             source=comment(self.source_name),
             module=comment(self.m.name),
             exact=self.exact,
-            imports=_with_enum_import(self.imports()) if enums else self.imports(),
+            imports=self.imports(),
             enums=enums,
             consts=consts,
             classes=classes,
@@ -139,10 +139,13 @@ class ModuleEmitter:
             for mod, names in sorted(((PORTABLE_MODULE, portable), (RUNTIME_MODULE, local)))
             if names
         ]
-        if not self.m.components:
+        standard = ["from enum import IntEnum"] if self.m.enums else []
+        if self.m.components:
+            standard.append("from typing import ClassVar")
+        if not standard:
             return generated
         # the standard library in a group of its own, as isort orders them
-        return ["from typing import ClassVar", *([""] if generated else []), *generated]
+        return [*standard, *([""] if generated else []), *generated]
 
     def printer(self, comp: nodes.Component, local_name, ranges) -> Printer:
         return Printer(
@@ -571,11 +574,6 @@ def _seconds(value: Fraction) -> str:
     text = str(abs(scaled.numerator)).rjust(digits + 1, "0")
     number = f"{text[:-digits]}.{text[-digits:]}" if digits else text
     return f"{'-' if value < 0 else ''}{number} s"
-
-
-def _with_enum_import(imports: list[str]) -> list[str]:
-    """The standard library's import first, in its own group (isort's order)."""
-    return ["from enum import IntEnum"] + ([""] + imports if imports else [])
 
 
 def _annotation(t) -> str:

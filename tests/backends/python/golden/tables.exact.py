@@ -3,6 +3,8 @@
 # the functions are AeroLang's portable implementations, so results are bit-identical to the C backend.
 """AeroLang MODULE tables, units erased: every value is a plain number in its declared unit."""
 
+from typing import ClassVar
+
 from aerolang.backends.python.runtime import binary32_field, f32, table_lookup
 
 V_MAX = 250.0  # CONST F32
@@ -10,6 +12,149 @@ V_MAX = 250.0  # CONST F32
 
 class Schedule:
     """COMPONENT Schedule (tables.aero:6): one rate group, base tick 0.01 s."""
+
+    __interface__: ClassVar[dict] = {
+        'schema': 'aerolang-interface',
+        'version': 1,
+        'module': 'tables',
+        'source': 'tables.aero',
+        'target': 'py-exact',
+        'embedded': False,
+        'components': [
+            {
+                'name': 'Schedule',
+                'embedded': False,
+                'base_tick': {'seconds': '1/100', 'value': 0.01},
+                'loops': [
+                    {
+                        'name': 'control',
+                        'period': {'seconds': '1/100', 'value': 0.01},
+                        'every': 1,
+                    },
+                ],
+                'signals': [
+                    {
+                        'name': 'airspeed',
+                        'kind': 'INPUT',
+                        'type': 'F32@(463/900)*m/s',
+                        'written': 'F32@kt',
+                        'precision': 'F32',
+                        'container': None,
+                        'unit': {
+                            'written': 'kt',
+                            'canonical': 'm/s',
+                            'dimension': {'m': 1, 's': -1},
+                            'factor': '463/900',
+                            'factor_pi': 0,
+                            'factor_value': 0.5144444444444445,
+                            'offset': '0',
+                            'offset_value': 0.0,
+                            'point': False,
+                        },
+                        'initial': 0.0,
+                        'bounds': None,
+                        'line': 7,
+                        'symbol': 'airspeed',
+                    },
+                    {
+                        'name': 'alpha',
+                        'kind': 'INPUT',
+                        'type': 'F64@pi/180',
+                        'written': 'F64@deg',
+                        'precision': 'F64',
+                        'container': None,
+                        'unit': {
+                            'written': 'deg',
+                            'canonical': '1',
+                            'dimension': {},
+                            'factor': '1/180',
+                            'factor_pi': 1,
+                            'factor_value': 0.017453292519943295,
+                            'offset': '0',
+                            'offset_value': 0.0,
+                            'point': False,
+                        },
+                        'initial': 0.0,
+                        'bounds': None,
+                        'line': 8,
+                        'symbol': 'alpha',
+                    },
+                    {
+                        'name': 'gain',
+                        'kind': 'OUTPUT',
+                        'type': 'F32@1/s',
+                        'written': 'F32@1/s',
+                        'precision': 'F32',
+                        'container': None,
+                        'unit': {
+                            'written': '1/s',
+                            'canonical': '1/s',
+                            'dimension': {'s': -1},
+                            'factor': '1',
+                            'factor_pi': 0,
+                            'factor_value': 1.0,
+                            'offset': '0',
+                            'offset_value': 0.0,
+                            'point': False,
+                        },
+                        'initial': 0.0,
+                        'bounds': None,
+                        'line': 9,
+                        'symbol': 'gain',
+                    },
+                    {
+                        'name': 'limit',
+                        'kind': 'OUTPUT',
+                        'type': 'F64@pi/180',
+                        'written': 'F64@deg',
+                        'precision': 'F64',
+                        'container': None,
+                        'unit': {
+                            'written': 'deg',
+                            'canonical': '1',
+                            'dimension': {},
+                            'factor': '1/180',
+                            'factor_pi': 1,
+                            'factor_value': 0.017453292519943295,
+                            'offset': '0',
+                            'offset_value': 0.0,
+                            'point': False,
+                        },
+                        'initial': 0.0,
+                        'bounds': None,
+                        'line': 10,
+                        'symbol': 'limit',
+                    },
+                    {
+                        'name': 'two_point',
+                        'kind': 'OUTPUT',
+                        'type': 'F32@m',
+                        'written': 'F32@m',
+                        'precision': 'F32',
+                        'container': None,
+                        'unit': {
+                            'written': 'm',
+                            'canonical': 'm',
+                            'dimension': {'m': 1},
+                            'factor': '1',
+                            'factor_pi': 0,
+                            'factor_value': 1.0,
+                            'offset': '0',
+                            'offset_value': 0.0,
+                            'point': False,
+                        },
+                        'initial': 0.0,
+                        'bounds': None,
+                        'line': 11,
+                        'symbol': 'two_point',
+                    },
+                ],
+                'instances': [],
+                'access': {'class': 'Schedule', 'step': 'step', 'loop control': 'step_control'},
+            },
+        ],
+        'instances': [],
+    }
 
     __slots__ = ("_airspeed", "alpha", "gain", "limit", "two_point")
 
