@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef ENUMS_H
-#define ENUMS_H
+#ifndef AERO_GEN_enums_H
+#define AERO_GEN_enums_H
 
 #include "aero_rt.h"
 
@@ -63,4 +63,4 @@ extern enums_Autopilot_t enums_ap;
 /* initialises the INSTANCEs above */
 void enums_init(void);
 
-#endif /* ENUMS_H */
+#endif /* AERO_GEN_enums_H */

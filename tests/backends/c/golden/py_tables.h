@@ -5,8 +5,8 @@
  * Use: call <type>_init(&obj), change PARAMs if needed, then per base tick write the INPUTs,
  * call <type>_step(&obj) and read the OUTPUTs.
  */
-#ifndef TABLES_H
-#define TABLES_H
+#ifndef AERO_GEN_tables_H
+#define AERO_GEN_tables_H
 
 #include "aero_rt.h"
 
@@ -30,4 +30,4 @@ void tables_Schedule_step_control(tables_Schedule_t *self);
 /* one base tick: every loop due at this tick, in order of increasing period */
 void tables_Schedule_step(tables_Schedule_t *self);
 
-#endif /* TABLES_H */
+#endif /* AERO_GEN_tables_H */
