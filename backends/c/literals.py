@@ -100,6 +100,6 @@ def const_literal(c: nodes.Const) -> str:
 def zero_literal(t: Type) -> str:
     """The initial value of a field without one."""
     scalar = t.element if isinstance(t, Pool) else t
-    if not isinstance(scalar, (Float, Int, Bool)):
+    if not isinstance(scalar, (Float, Int, Bool, Enum)):
         raise ValueError(f"the C backend has no constant of type {t}")
     return const_literal(nodes.Const(False if isinstance(scalar, Bool) else 0, scalar))
