@@ -6,7 +6,7 @@
 from enum import IntEnum
 from typing import ClassVar
 
-from aerolang.backends.python.runtime import wrap_i32
+from aerolang.backends.python.runtime import bool_field, wrap_i32
 
 
 class Mode(IntEnum):
@@ -56,12 +56,17 @@ class Autopilot:
                         'kind': 'PARAM',
                         'type': 'Mode',
                         'written': 'Mode',
-                        'precision': 'Mode',
+                        'precision': 'ENUM',
                         'container': None,
                         'unit': None,
                         'initial': 0,
                         'bounds': None,
                         'line': 9,
+                        'enum': {
+                            'name': 'Mode',
+                            'module': 'enums',
+                            'members': ['OFF', 'STANDBY', 'ENGAGED', 'FAULT'],
+                        },
                         'symbol': 'START',
                     },
                     {
@@ -108,12 +113,13 @@ class Autopilot:
                         'kind': 'INPUT',
                         'type': 'Gear',
                         'written': 'Gear',
-                        'precision': 'Gear',
+                        'precision': 'ENUM',
                         'container': None,
                         'unit': None,
                         'initial': 0,
                         'bounds': None,
                         'line': 13,
+                        'enum': {'name': 'Gear', 'module': 'enums', 'members': ['UP', 'DOWN']},
                         'symbol': 'gear',
                     },
                     {
@@ -121,12 +127,17 @@ class Autopilot:
                         'kind': 'OUTPUT',
                         'type': 'Mode',
                         'written': 'Mode',
-                        'precision': 'Mode',
+                        'precision': 'ENUM',
                         'container': None,
                         'unit': None,
                         'initial': 0,
                         'bounds': None,
                         'line': 14,
+                        'enum': {
+                            'name': 'Mode',
+                            'module': 'enums',
+                            'members': ['OFF', 'STANDBY', 'ENGAGED', 'FAULT'],
+                        },
                         'symbol': 'mode',
                     },
                     {
@@ -180,12 +191,17 @@ class Autopilot:
                         'kind': 'STATE',
                         'type': 'Mode',
                         'written': 'Mode',
-                        'precision': 'Mode',
+                        'precision': 'ENUM',
                         'container': None,
                         'unit': None,
                         'initial': 0,
                         'bounds': None,
                         'line': 17,
+                        'enum': {
+                            'name': 'Mode',
+                            'module': 'enums',
+                            'members': ['OFF', 'STANDBY', 'ENGAGED', 'FAULT'],
+                        },
                         'symbol': 'previous',
                     },
                     {
@@ -209,7 +225,11 @@ class Autopilot:
         'instances': [{'name': 'ap', 'component': 'Autopilot', 'params': {'START': 1}}],
     }
 
-    __slots__ = ("START", "changes", "disengage", "engage", "engaged_steps", "fault", "gear", "mode", "previous", "started")
+    __slots__ = ("START", "_disengage", "_engage", "_fault", "changes", "engaged_steps", "gear", "mode", "previous", "started")
+
+    engage = bool_field("_engage")  # INPUT BOOL
+    disengage = bool_field("_disengage")  # INPUT BOOL
+    fault = bool_field("_fault")  # INPUT BOOL
 
     def __init__(self, *, START: int = Mode.OFF) -> None:
         self.START = START  # PARAM Mode
@@ -239,11 +259,11 @@ class Autopilot:
             self.mode = self.START
             self.started = True
         self.previous = self.mode
-        if self.fault:
+        if self._fault:
             self.mode = Mode.FAULT
-        elif self.disengage and self.mode == Mode.ENGAGED:
+        elif self._disengage and self.mode == Mode.ENGAGED:
             self.mode = Mode.STANDBY
-        elif self.engage:
+        elif self._engage:
             self.mode = self.next_(self.mode, self.gear == Gear.UP)
         if self.mode != self.previous:
             self.changes = wrap_i32(self.changes + 1)
