@@ -10,7 +10,7 @@ from fractions import Fraction
 
 from aerolang.ir import nodes
 from aerolang.ir.semantics import float_div, i32_arith, i32_from_float, wrap_i32
-from aerolang.ir.types import Bool, Float, Int
+from aerolang.ir.types import Bool, Enum, Float, Int
 
 
 class NotConstant(Exception):
@@ -63,7 +63,7 @@ def evaluate_block(
     value = val(result)
     if isinstance(result.type, Float) and not isinstance(value, Fraction):
         value = Fraction(value) if math.isfinite(value) else value
-    assert isinstance(result.type, (Float, Int, Bool))  # a constant is a scalar
+    assert isinstance(result.type, (Float, Int, Bool, Enum))  # a constant is a scalar
     return nodes.Const(value, result.type)
 
 
