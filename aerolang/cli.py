@@ -46,9 +46,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", metavar="DIR", help="directory for the generated files")
     p.add_argument(
         "--emit",
-        choices=("ir", "smt2", "interface"),
+        choices=("ir", "smt2", "interface", "trace"),
         help="print an intermediate form instead of generating code (smt2: the verification "
-        "conditions; interface: the interface as JSON, with --target spelled for that target)",
+        "conditions; interface: the interface as JSON, with --target spelled for that target; "
+        "trace: the source-to-generated line map of --target py or c, as JSON)",
     )
     p.add_argument(
         "--contracts",
@@ -63,7 +64,10 @@ def _parser() -> argparse.ArgumentParser:
         "bit-identical to the C backend",
     )
     p.add_argument(
-        "--diagnostics", choices=("text", "json"), default="text", help="diagnostic format"
+        "--diagnostics",
+        choices=("text", "json"),
+        default="text",
+        help="diagnostic format",
     )
     p.add_argument("--version", action="version", version=f"aerolangc {__version__}")
     return p
@@ -162,6 +166,15 @@ def _run(args, data: bytes, check_only: bool) -> int:
         return 0
     if args.emit == "interface":
         sys.stdout.write(_interface_json(result.module, args.target, args.exact))
+        return 0
+    if args.emit == "trace":
+        from aerolang.backends.trace import line_map, to_json
+
+        if args.target not in ("py", "c"):
+            print("aerolangc: --emit trace needs --target py or c", file=sys.stderr)
+            return 2
+        trace = line_map(result.module, args.target, args.exact, args.contracts == "check")
+        sys.stdout.write(to_json(trace))
         return 0
     from aerolang.backends import generate
     from aerolang.backends.fmu.emit import FmuError

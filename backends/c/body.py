@@ -78,7 +78,11 @@ class BodyWriter:
         checked: bool,
         params: tuple[nodes.Local, ...] = (),
         depth: int = 1,
+        trace: str | None = None,
     ):
+        # The source file's name, escaped for a comment: each statement ends /* FILE:LINE */.
+        self.trace = trace
+        self.trace_line: int | None = None  # the line of the instruction being written
         self.final_return = (
             body.body[-1] if body.body and isinstance(body.body[-1], nodes.Return) else None
         )
@@ -109,6 +113,13 @@ class BodyWriter:
 
     # --- output ---------------------------------------------------------------------------
     def line(self, text: str) -> None:
+        if (
+            self.trace is not None
+            and self.trace_line is not None
+            and text.endswith((";", "{"))
+            and not text.startswith(("/*", "}"))
+        ):
+            text += f" /* {self.trace}:{self.trace_line} */"
         self.lines.append(INDENT * self.depth + text)
 
     def child(self) -> "BodyWriter":
@@ -124,6 +135,7 @@ class BodyWriter:
         other.lines, other.depth, other.pending = [], self.depth, dict(self.pending)
         other.for_ranges, other.const_temps = self.for_ranges, self.const_temps
         other.scopes, other.declarations = self.scopes, self.declarations
+        other.trace, other.trace_line = self.trace, self.trace_line
         return other
 
     def adopt(self, other: "BodyWriter") -> None:
@@ -330,6 +342,7 @@ class BodyWriter:
         self.depth -= 1
 
     def instr(self, i: nodes.Instr) -> None:
+        self.trace_line = i.span.line
         if isinstance(i, (nodes.BinOp, nodes.UnOp, nodes.Call)) and self.fold(i):
             return
         match i:

@@ -420,7 +420,13 @@ def _proc(
     cs = symbols.components[comp.name]
     local_names = _locals(proc.body, proc.params, symbols)
     writer = BodyWriter(
-        symbols, cs, local_names, proc.body, cs.checked and not comp.embedded, proc.params
+        symbols,
+        cs,
+        local_names,
+        proc.body,
+        cs.checked and not comp.embedded,
+        proc.params,
+        trace=text.comment(Path(symbols.source_path).name),
     )
     body = proc.body.body
     if proc.result is None and body and isinstance(body[-1], nodes.Return):
@@ -466,7 +472,14 @@ def _uses_self(
 def _loop(comp: nodes.Component, loop: nodes.Loop, symbols: sym.ModuleSymbols) -> Function:
     cs = symbols.components[comp.name]
     local_names = _locals(loop.body, (), symbols)
-    writer = BodyWriter(symbols, cs, local_names, loop.body, cs.checked and not comp.embedded)
+    writer = BodyWriter(
+        symbols,
+        cs,
+        local_names,
+        loop.body,
+        cs.checked and not comp.embedded,
+        trace=text.comment(Path(symbols.source_path).name),
+    )
     if not _uses_self(loop.body, cs, symbols, comp):
         writer.line("(void)self;")
     writer.block(loop.body)

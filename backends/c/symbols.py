@@ -98,6 +98,7 @@ class ModuleSymbols:
     components: dict[str, ComponentSymbols]
     instances: dict[str, InstanceSymbol]  # module-level INSTANCEs
     global_names: frozenset[str]  # every C name above with external linkage or file scope
+    source_path: str  # as given on the command line (trace comments)
 
 
 def has_checked_access(comp: nodes.Component, body: nodes.Block) -> bool:
@@ -227,6 +228,7 @@ def build(module: nodes.Module) -> ModuleSymbols:
         components,
         instances,
         frozenset(owners),
+        module.source_path,
     )
 
 

@@ -113,9 +113,12 @@ class BodyEmitter:
         local_name: Callable[[str], str],
         ranges=None,
         source: str = "",
+        trace: str | None = None,
     ):
         self.p = printer
         self.source = source  # the source path, for errors
+        # The source file's name, escaped for a comment: each statement ends `# FILE:LINE`.
+        self.trace = trace
         self.ranges = (
             ranges  # interval facts; FOR variables are entered while their body is emitted
         )
@@ -137,11 +140,28 @@ class BodyEmitter:
                 # PROC calls whose results are unused: IF/FOR/WHILE consume nothing of the group
                 lines += self.simple(group, (), lambda ops: [], depth)
                 group = []
-            lines += self.statement(group, instr, depth)
+            lines += self.traced(self.statement(group, instr, depth), instr, depth)
             group = []
         if group:  # PROC calls whose results are not used end the block
             lines += self.simple(group, (), lambda ops: [], depth)
         return lines or [INDENT * depth + "pass"]
+
+    def traced(self, lines: list[str], instr, depth: int) -> list[str]:
+        """The lines of one statement at this depth (its temporaries, the statement, a compound
+        statement's head) with the source line they come from; nested blocks trace their own."""
+        if self.trace is None:
+            return lines
+        pad = INDENT * depth
+        mark = f"  # {self.trace}:{instr.span.line}"
+        out = []
+        for line in lines:
+            if line.startswith(pad) and not line.startswith(pad + " ") and "  # " not in line:
+                line += mark
+            elif line.startswith(pad) and not line.startswith(pad + " ") and "  # noqa" in line:
+                code, _, noqa = line.partition("  # noqa")
+                line = f"{code}{mark}  # noqa{noqa}"
+            out.append(line)
+        return out
 
     def simple(self, group, operands, build, depth) -> list[str]:
         r = self.render(group, operands)

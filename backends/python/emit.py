@@ -369,7 +369,12 @@ class ModuleEmitter:
         ranges = self.ranges(comp)
         ranges.enter(body)
         emitter = BodyEmitter(
-            self.printer(comp, scope.add, ranges), uses, scope.add, ranges, self.source_name
+            self.printer(comp, scope.add, ranges),
+            uses,
+            scope.add,
+            ranges,
+            self.source_name,
+            comment(self.source_name),
         )
         read = {
             op.name

@@ -119,7 +119,7 @@ def test_conversions_between_scaled_units(build):
 def test_to_is_one_multiplication_or_none(build):
     text = Path(build("unit_conversions").__file__).read_text(encoding="utf-8")
     assert "self.altitude_m = self.altitude * 0.3048" in text
-    assert "self.same_unit = self.altitude\n" in text
+    assert "self.same_unit = self.altitude  # unit_conversions.aero:" in text
 
 
 # --- integers and division ----------------------------------------------------------------------

@@ -20,17 +20,17 @@ void faults_Buffer_init(faults_Buffer_t *self)
 /* PROC read(k: I32) -> F32 */
 float32_t faults_Buffer_read(faults_Buffer_t *self, int32_t k)
 {
-    const float32_t t1 = self->cells[aero_index(k, 4, 14, &self->aero_fault)];
-    return t1;
+    const float32_t t1 = self->cells[aero_index(k, 4, 14, &self->aero_fault)]; /* faults.aero:14 */
+    return t1; /* faults.aero:14 */
 }
 
 /* LOOP write PERIOD 0.001 s */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void faults_Buffer_step_write(faults_Buffer_t *self)
 {
-    self->cells[aero_index(self->at, 4, 18, &self->aero_fault)] = self->value * self->gain;
-    const float32_t t4 = self->cells[aero_index(aero_mod_i32(aero_add_i32(self->at, 1), 4), 4, 19, &self->aero_fault)];
-    self->seen = t4;
+    self->cells[aero_index(self->at, 4, 18, &self->aero_fault)] = self->value * self->gain; /* faults.aero:18 */
+    const float32_t t4 = self->cells[aero_index(aero_mod_i32(aero_add_i32(self->at, 1), 4), 4, 19, &self->aero_fault)]; /* faults.aero:19 */
+    self->seen = t4; /* faults.aero:19 */
 }
 
 /* one base tick: every loop due at this tick, in order of increasing period */

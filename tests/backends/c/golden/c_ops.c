@@ -42,31 +42,31 @@ void ops_Arith_init(ops_Arith_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void ops_Arith_step_run(ops_Arith_t *self)
 {
-    self->sum = aero_add_i32(self->a, self->b);
-    self->diff = aero_sub_i32(self->a, self->b);
-    self->prod = aero_mul_i32(self->a, self->b);
-    self->quot = aero_div_i32(self->a, self->b);
-    self->rem = aero_mod_i32(self->a, self->b);
-    self->neg = aero_neg_i32(self->a);
-    self->absval = aero_abs_i32(self->a);
-    self->mn = aero_add_i32(aero_min_i32(self->a, self->b), aero_max_i32(self->a, self->b));
-    self->cl = aero_clamp_i32(self->a, (-1000), 1000);
-    const float32_t t13 = self->x * 0x1.e848p+19f;
-    self->trunc32 = aero_i32_from_f32(t13);
-    self->trunc64 = aero_i32_from_f64(self->u);
-    self->fx = ((self->x * self->y) + (self->x / self->y)) - self->y;
-    self->fq = (((aero_min_f32(self->x, self->y) - aero_max_f32(self->x, self->y)) + aero_clamp_f32(self->x, (-0x1p+0f), 0x1p+0f)) + fabsf(self->y)) + floorf(self->x);
-    self->fm = sqrtf(fabsf(self->x)) + (0x1p-1f * self->y);
-    self->dx = (((self->u * self->v) - (self->u / self->v)) + sqrt(self->v)) + floor(self->u);
-    self->dq = (aero_clamp_f64(self->u, -self->v, self->v) + aero_min_f64(self->u, self->v)) + aero_max_f64(self->u, 0x1p-1);
-    self->widened = (float64_t)self->x * self->u;
-    const float64_t t49 = self->u * self->v;
-    self->narrowed = (float32_t)t49;
-    self->from_int = (float32_t)self->a + (float32_t)aero_div_i32(self->b, 7);
-    self->cmp = (((self->x < self->y) && (self->u >= self->v)) || (self->a == self->b)) || ((self->x != self->y) && (!self->flag));
-    self->logic = (self->flag && ((self->a > 0) || (self->b <= 0))) && (!(self->x > 0x1p+1f));
-    self->nan_x = aero_is_nan_f32(self->x * self->y);
-    self->fin_u = aero_is_finite_f64(self->u / self->v);
+    self->sum = aero_add_i32(self->a, self->b); /* ops.aero:42 */
+    self->diff = aero_sub_i32(self->a, self->b); /* ops.aero:43 */
+    self->prod = aero_mul_i32(self->a, self->b); /* ops.aero:44 */
+    self->quot = aero_div_i32(self->a, self->b); /* ops.aero:45 */
+    self->rem = aero_mod_i32(self->a, self->b); /* ops.aero:46 */
+    self->neg = aero_neg_i32(self->a); /* ops.aero:47 */
+    self->absval = aero_abs_i32(self->a); /* ops.aero:48 */
+    self->mn = aero_add_i32(aero_min_i32(self->a, self->b), aero_max_i32(self->a, self->b)); /* ops.aero:49 */
+    self->cl = aero_clamp_i32(self->a, (-1000), 1000); /* ops.aero:50 */
+    const float32_t t13 = self->x * 0x1.e848p+19f; /* ops.aero:51 */
+    self->trunc32 = aero_i32_from_f32(t13); /* ops.aero:51 */
+    self->trunc64 = aero_i32_from_f64(self->u); /* ops.aero:52 */
+    self->fx = ((self->x * self->y) + (self->x / self->y)) - self->y; /* ops.aero:53 */
+    self->fq = (((aero_min_f32(self->x, self->y) - aero_max_f32(self->x, self->y)) + aero_clamp_f32(self->x, (-0x1p+0f), 0x1p+0f)) + fabsf(self->y)) + floorf(self->x); /* ops.aero:54 */
+    self->fm = sqrtf(fabsf(self->x)) + (0x1p-1f * self->y); /* ops.aero:55 */
+    self->dx = (((self->u * self->v) - (self->u / self->v)) + sqrt(self->v)) + floor(self->u); /* ops.aero:56 */
+    self->dq = (aero_clamp_f64(self->u, -self->v, self->v) + aero_min_f64(self->u, self->v)) + aero_max_f64(self->u, 0x1p-1); /* ops.aero:57 */
+    self->widened = (float64_t)self->x * self->u; /* ops.aero:58 */
+    const float64_t t49 = self->u * self->v; /* ops.aero:59 */
+    self->narrowed = (float32_t)t49; /* ops.aero:59 */
+    self->from_int = (float32_t)self->a + (float32_t)aero_div_i32(self->b, 7); /* ops.aero:60 */
+    self->cmp = (((self->x < self->y) && (self->u >= self->v)) || (self->a == self->b)) || ((self->x != self->y) && (!self->flag)); /* ops.aero:61 */
+    self->logic = (self->flag && ((self->a > 0) || (self->b <= 0))) && (!(self->x > 0x1p+1f)); /* ops.aero:62 */
+    self->nan_x = aero_is_nan_f32(self->x * self->y); /* ops.aero:63 */
+    self->fin_u = aero_is_finite_f64(self->u / self->v); /* ops.aero:64 */
 }
 
 /* one base tick: every loop due at this tick, in order of increasing period */
@@ -99,19 +99,19 @@ void ops_Functions_init(ops_Functions_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void ops_Functions_step_run(ops_Functions_t *self)
 {
-    self->s = aero_sinf(self->x) + aero_asinf(aero_clamp_f32(self->x, (-0x1p+0f), 0x1p+0f));
-    self->c = aero_cosf(self->x) + aero_acosf(aero_clamp_f32(self->x * 0x1p-1f, (-0x1p+0f), 0x1p+0f));
-    self->t = (aero_tanf(self->x) + aero_atanf(self->x)) + aero_atan2f(self->x, 0x1.8p+0f);
-    self->inv = aero_atan2f(-self->x, (self->x * self->x) - 0x1p-2f);
-    self->e = aero_expf(aero_clamp_f32(self->x, (-0x1.4p+6f), 0x1.4p+6f)) + aero_logf(fabsf(self->x) + 0x1.0624dep-10f);
-    self->h = aero_hypotf(self->x, 0x1.8p+1f);
-    self->s64 = aero_sin(self->u) + aero_asin(aero_clamp_f64(self->u, (-0x1p+0), 0x1p+0));
-    self->c64 = aero_cos(self->u) + aero_acos(aero_clamp_f64(self->u * 0x1p-1, (-0x1p+0), 0x1p+0));
-    self->t64 = (aero_tan(self->u) + aero_atan(self->u)) + aero_atan2(self->u, (-0x1p+1));
-    self->inv64 = aero_atan2((self->u * self->u) - 0x1p+0, self->u);
-    self->e64 = aero_exp(aero_clamp_f64(self->u, (-0x1.5ep+9), 0x1.5ep+9)) + aero_log(fabs(self->u) + 0x1.12e0be826d695p-30);
-    self->h64 = ((aero_hypot(self->u, 0x1.0624dd2f1a9fcp-10) + (self->u * (self->u * self->u))) + sqrt(fabs(self->u))) + aero_exp(aero_log(fabs(self->u) + 0x1p+0) * 0x1.5555555555555p-2);
-    self->p = 0x1p+0 / ((self->u * self->u) + 0x1p+0);
+    self->s = aero_sinf(self->x) + aero_asinf(aero_clamp_f32(self->x, (-0x1p+0f), 0x1p+0f)); /* ops.aero:86 */
+    self->c = aero_cosf(self->x) + aero_acosf(aero_clamp_f32(self->x * 0x1p-1f, (-0x1p+0f), 0x1p+0f)); /* ops.aero:87 */
+    self->t = (aero_tanf(self->x) + aero_atanf(self->x)) + aero_atan2f(self->x, 0x1.8p+0f); /* ops.aero:88 */
+    self->inv = aero_atan2f(-self->x, (self->x * self->x) - 0x1p-2f); /* ops.aero:89 */
+    self->e = aero_expf(aero_clamp_f32(self->x, (-0x1.4p+6f), 0x1.4p+6f)) + aero_logf(fabsf(self->x) + 0x1.0624dep-10f); /* ops.aero:90 */
+    self->h = aero_hypotf(self->x, 0x1.8p+1f); /* ops.aero:91 */
+    self->s64 = aero_sin(self->u) + aero_asin(aero_clamp_f64(self->u, (-0x1p+0), 0x1p+0)); /* ops.aero:92 */
+    self->c64 = aero_cos(self->u) + aero_acos(aero_clamp_f64(self->u * 0x1p-1, (-0x1p+0), 0x1p+0)); /* ops.aero:93 */
+    self->t64 = (aero_tan(self->u) + aero_atan(self->u)) + aero_atan2(self->u, (-0x1p+1)); /* ops.aero:94 */
+    self->inv64 = aero_atan2((self->u * self->u) - 0x1p+0, self->u); /* ops.aero:95 */
+    self->e64 = aero_exp(aero_clamp_f64(self->u, (-0x1.5ep+9), 0x1.5ep+9)) + aero_log(fabs(self->u) + 0x1.12e0be826d695p-30); /* ops.aero:96 */
+    self->h64 = ((aero_hypot(self->u, 0x1.0624dd2f1a9fcp-10) + (self->u * (self->u * self->u))) + sqrt(fabs(self->u))) + aero_exp(aero_log(fabs(self->u) + 0x1p+0) * 0x1.5555555555555p-2); /* ops.aero:97 */
+    self->p = 0x1p+0 / ((self->u * self->u) + 0x1p+0); /* ops.aero:98 */
 }
 
 /* one base tick: every loop due at this tick, in order of increasing period */

@@ -20,25 +20,25 @@ void schedule_Tasks_init(schedule_Tasks_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void schedule_Tasks_step_fast(schedule_Tasks_t *self)
 {
-    self->fast_runs = aero_add_i32(self->fast_runs, 1);
-    self->acc = (self->acc * 0x1p-1f) + (self->x * 0x1.8p+1f);
-    self->last_fast = (-3);
+    self->fast_runs = aero_add_i32(self->fast_runs, 1); /* schedule.aero:19 */
+    self->acc = (self->acc * 0x1p-1f) + (self->x * 0x1.8p+1f); /* schedule.aero:20 */
+    self->last_fast = (-3); /* schedule.aero:21 */
 }
 
 /* LOOP mid PERIOD 0.003 s, every 3 base ticks */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void schedule_Tasks_step_mid(schedule_Tasks_t *self)
 {
-    self->mid_runs = aero_add_i32(self->mid_runs, 1);
-    self->mixed = (self->acc + 0x1.99999ap-4f) + (0x1p+1f * (float32_t)aero_mod_i32(self->mid_runs, 7));
+    self->mid_runs = aero_add_i32(self->mid_runs, 1); /* schedule.aero:25 */
+    self->mixed = (self->acc + 0x1.99999ap-4f) + (0x1p+1f * (float32_t)aero_mod_i32(self->mid_runs, 7)); /* schedule.aero:26 */
 }
 
 /* LOOP slow PERIOD 0.005 s, every 5 base ticks */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void schedule_Tasks_step_slow(schedule_Tasks_t *self)
 {
-    const float32_t t3 = (float32_t)self->fast_runs / 0x1.8p+1f;
-    self->slow_runs = aero_add_i32(self->slow_runs, aero_i32_from_f32(t3));
+    const float32_t t3 = (float32_t)self->fast_runs / 0x1.8p+1f; /* schedule.aero:30 */
+    self->slow_runs = aero_add_i32(self->slow_runs, aero_i32_from_f32(t3)); /* schedule.aero:30 */
 }
 
 /* one base tick: every loop due at this tick, in order of increasing period */

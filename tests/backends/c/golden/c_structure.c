@@ -22,23 +22,23 @@ void structure_Filter_init(structure_Filter_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void structure_Filter_reset(structure_Filter_t *self)
 {
-    self->out = 0x0p+0f;
-    self->count = 0;
+    self->out = 0x0p+0f; /* structure.aero:16 */
+    self->count = 0; /* structure.aero:17 */
 }
 
 /* PROC bump(k: I32) -> I32 */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 int32_t structure_Filter_bump(structure_Filter_t *self, int32_t k)
 {
-    self->count = aero_add_i32(self->count, k);
-    return self->count;
+    self->count = aero_add_i32(self->count, k); /* structure.aero:21 */
+    return self->count; /* structure.aero:22 */
 }
 
 /* LOOP run PERIOD 0.002 s */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void structure_Filter_step_run(structure_Filter_t *self)
 {
-    self->out = self->out + (self->alpha * (self->in - self->out));
+    self->out = self->out + (self->alpha * (self->in - self->out)); /* structure.aero:26 */
 }
 
 /* one base tick: every loop due at this tick, in order of increasing period */
@@ -80,69 +80,69 @@ void structure_Machine_init(structure_Machine_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 bool structure_Machine_mark(structure_Machine_t *self, float32_t v)
 {
-    self->self = self->self + v;
-    return self->self > 0x1.4p+3f;
+    self->self = self->self + v; /* structure.aero:49 */
+    return self->self > 0x1.4p+3f; /* structure.aero:50 */
 }
 
 /* PROC classify(v: F32) -> I32 */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 int32_t structure_Machine_classify(float32_t v)
 {
-    if (v > 0x1p+0f) {
+    if (v > 0x1p+0f) { /* structure.aero:54 */
         /* cppcheck-suppress misra-c2012-15.5 ; DEV-C002 a RETURN before the end of a PROC is an early return in C too */
-        return 2;
+        return 2; /* structure.aero:55 */
     } else if (v < (-0x1p+0f)) {
         /* cppcheck-suppress misra-c2012-15.5 ; DEV-C002 a RETURN before the end of a PROC is an early return in C too */
-        return 0;
+        return 0; /* structure.aero:57 */
     } else {
         /* no branch applies */
     }
-    return 1;
+    return 1; /* structure.aero:59 */
 }
 
 /* LOOP control PERIOD 0.002 s, every base tick */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void structure_Machine_step_control(structure_Machine_t *self)
 {
-    self->lp.in = self->x;
-    self->buf[aero_index(aero_mod_i32(self->head, 8), 8, 64, &self->aero_fault)] = self->x * 0x1p-2f;
-    self->head = aero_add_i32(self->head, 1);
-    float32_t total = 0x0p+0f;
-    for (int32_t k = 0; k < 8; k++) {
-        total = total + self->buf[k];
+    self->lp.in = self->x; /* structure.aero:63 */
+    self->buf[aero_index(aero_mod_i32(self->head, 8), 8, 64, &self->aero_fault)] = self->x * 0x1p-2f; /* structure.aero:64 */
+    self->head = aero_add_i32(self->head, 1); /* structure.aero:65 */
+    float32_t total = 0x0p+0f; /* structure.aero:66 */
+    for (int32_t k = 0; k < 8; k++) { /* structure.aero:67 */
+        total = total + self->buf[k]; /* structure.aero:68 */
     }
-    float32_t sin_ = total / 0x1p+3f;
-    bool t9 = self->go;
-    if (t9) {
-        t9 = structure_Machine_mark(self, sin_);
+    float32_t sin_ = total / 0x1p+3f; /* structure.aero:70 */
+    bool t9 = self->go; /* structure.aero:71 */
+    if (t9) { /* structure.aero:71 */
+        t9 = structure_Machine_mark(self, sin_); /* structure.aero:71 */
     }
-    if (t9) {
-        self->mode = 3;
+    if (t9) { /* structure.aero:71 */
+        self->mode = 3; /* structure.aero:72 */
     } else {
-        bool t12 = self->x > self->int_;
-        if (!t12) {
-            t12 = structure_Machine_mark(self, self->x);
+        bool t12 = self->x > self->int_; /* structure.aero:73 */
+        if (!t12) { /* structure.aero:73 */
+            t12 = structure_Machine_mark(self, self->x); /* structure.aero:73 */
         }
-        if (t12) {
-            const int32_t t13 = structure_Filter_bump(&self->lp, 1);
-            self->mode = aero_mod_i32(t13, 5);
+        if (t12) { /* structure.aero:73 */
+            const int32_t t13 = structure_Filter_bump(&self->lp, 1); /* structure.aero:74 */
+            self->mode = aero_mod_i32(t13, 5); /* structure.aero:74 */
         } else if (structure_Machine_mark(self, -self->x)) {
-            self->mode = (-1);
+            self->mode = (-1); /* structure.aero:76 */
         } else {
-            self->mode = structure_Machine_classify(self->x);
+            self->mode = structure_Machine_classify(self->x); /* structure.aero:78 */
         }
     }
-    int32_t n = 0;
-    while ((n < self->for_) && (n < 100)) {
-        n = aero_add_i32(n, 1);
+    int32_t n = 0; /* structure.aero:80 */
+    while ((n < self->for_) && (n < 100)) { /* structure.aero:81 */
+        n = aero_add_i32(n, 1); /* structure.aero:82 */
     }
-    self->hist[aero_index(aero_mod_i32(n, 4), 4, 84, &self->aero_fault)] = aero_add_i32(n, self->mode);
-    const float32_t t25 = self->buf[aero_index(aero_mod_i32(self->i, 8), 8, 85, &self->aero_fault)];
-    self->picked = t25;
-    self->fault = (self->i < 0) || (self->i >= 8);
-    self->y = (self->lp.out + self->fast.out) + sin_;
-    if (!self->go) {
-        structure_Filter_reset(&self->lp);
+    self->hist[aero_index(aero_mod_i32(n, 4), 4, 84, &self->aero_fault)] = aero_add_i32(n, self->mode); /* structure.aero:84 */
+    const float32_t t25 = self->buf[aero_index(aero_mod_i32(self->i, 8), 8, 85, &self->aero_fault)]; /* structure.aero:85 */
+    self->picked = t25; /* structure.aero:85 */
+    self->fault = (self->i < 0) || (self->i >= 8); /* structure.aero:86 */
+    self->y = (self->lp.out + self->fast.out) + sin_; /* structure.aero:87 */
+    if (!self->go) { /* structure.aero:88 */
+        structure_Filter_reset(&self->lp); /* structure.aero:89 */
     }
 }
 
@@ -150,10 +150,10 @@ void structure_Machine_step_control(structure_Machine_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void structure_Machine_step_slow(structure_Machine_t *self)
 {
-    self->slow_runs = aero_add_i32(self->slow_runs, 1);
-    self->fast.in = self->y;
-    if (self->slow_runs > 1000000) {
-        self->slow_runs = 0;
+    self->slow_runs = aero_add_i32(self->slow_runs, 1); /* structure.aero:94 */
+    self->fast.in = self->y; /* structure.aero:95 */
+    if (self->slow_runs > 1000000) { /* structure.aero:96 */
+        self->slow_runs = 0; /* structure.aero:97 */
     }
 }
 

@@ -53,45 +53,45 @@ void c172_autopilot_Autopilot_init(c172_autopilot_Autopilot_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 float32_t c172_autopilot_Autopilot_heading_error(float32_t target, float32_t actual)
 {
-    float32_t e = target - actual;
-    if (e > 0x1.921fb6p+1f) {
+    float32_t e = target - actual; /* c172_autopilot.aero:68 */
+    if (e > 0x1.921fb6p+1f) { /* c172_autopilot.aero:69 */
         /* cppcheck-suppress misra-c2012-15.5 ; DEV-C002 a RETURN before the end of a PROC is an early return in C too */
-        return e - 0x1.921fb6p+2f;
+        return e - 0x1.921fb6p+2f; /* c172_autopilot.aero:70 */
     } else if (e < (-0x1.921fb6p+1f)) {
         /* cppcheck-suppress misra-c2012-15.5 ; DEV-C002 a RETURN before the end of a PROC is an early return in C too */
-        return e + 0x1.921fb6p+2f;
+        return e + 0x1.921fb6p+2f; /* c172_autopilot.aero:72 */
     } else {
         /* no branch applies */
     }
-    return e;
+    return e; /* c172_autopilot.aero:74 */
 }
 
 /* LOOP control PERIOD 0.02 s */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void c172_autopilot_Autopilot_step_control(c172_autopilot_Autopilot_t *self)
 {
-    float32_t dt = 0x1.47ae14p-6f;
-    self->sensor_fault = !((((((((((aero_is_finite_f32(self->altitude) && aero_is_finite_f32(self->climb_rate)) && aero_is_finite_f32(self->pitch)) && aero_is_finite_f32(self->pitch_rate)) && aero_is_finite_f32(self->roll)) && aero_is_finite_f32(self->roll_rate)) && aero_is_finite_f32(self->heading)) && aero_is_finite_f32(self->airspeed)) && aero_is_finite_f32(self->altitude_cmd)) && aero_is_finite_f32(self->heading_cmd)) && aero_is_finite_f32(self->airspeed_cmd));
-    if (!self->sensor_fault) {
-        float32_t alt_error = self->altitude_cmd - self->altitude;
-        if (fabsf(alt_error) < self->ALT_CAPTURE) {
-            self->alt_integral = aero_clamp_f32(self->alt_integral + (alt_error * dt), (-0x1.f4p+10f), 0x1.f4p+10f);
+    float32_t dt = 0x1.47ae14p-6f; /* c172_autopilot.aero:78 */
+    self->sensor_fault = !((((((((((aero_is_finite_f32(self->altitude) && aero_is_finite_f32(self->climb_rate)) && aero_is_finite_f32(self->pitch)) && aero_is_finite_f32(self->pitch_rate)) && aero_is_finite_f32(self->roll)) && aero_is_finite_f32(self->roll_rate)) && aero_is_finite_f32(self->heading)) && aero_is_finite_f32(self->airspeed)) && aero_is_finite_f32(self->altitude_cmd)) && aero_is_finite_f32(self->heading_cmd)) && aero_is_finite_f32(self->airspeed_cmd)); /* c172_autopilot.aero:79 */
+    if (!self->sensor_fault) { /* c172_autopilot.aero:80 */
+        float32_t alt_error = self->altitude_cmd - self->altitude; /* c172_autopilot.aero:82 */
+        if (fabsf(alt_error) < self->ALT_CAPTURE) { /* c172_autopilot.aero:83 */
+            self->alt_integral = aero_clamp_f32(self->alt_integral + (alt_error * dt), (-0x1.f4p+10f), 0x1.f4p+10f); /* c172_autopilot.aero:84 */
         }
-        self->pitch_cmd = aero_clamp_f32(((self->K_ALT * alt_error) + (self->K_ALT_I * self->alt_integral)) - (self->K_CLIMB * self->climb_rate), self->PITCH_MIN * 0x1.1df46ap-6f, self->PITCH_MAX * 0x1.1df46ap-6f);
-        float32_t pitch_error = self->pitch_cmd - self->pitch;
-        self->pitch_integral = aero_clamp_f32(self->pitch_integral + (pitch_error * dt), (-0x1p+0f), 0x1p+0f);
-        self->elevator = aero_clamp_f32(((self->K_Q * self->pitch_rate) - (self->K_PITCH * pitch_error)) - (self->K_PITCH_I * self->pitch_integral), (-0x1p+0f), 0x1p+0f);
-        float32_t psi_error = c172_autopilot_Autopilot_heading_error(self->heading_cmd * 0x1.1df46ap-6f, self->heading);
-        if (fabsf(psi_error) < (self->HEADING_CAPTURE * 0x1.1df46ap-6f)) {
-            self->heading_integral = aero_clamp_f32(self->heading_integral + (psi_error * dt), (-0x1.99999ap-3f), 0x1.99999ap-3f);
+        self->pitch_cmd = aero_clamp_f32(((self->K_ALT * alt_error) + (self->K_ALT_I * self->alt_integral)) - (self->K_CLIMB * self->climb_rate), self->PITCH_MIN * 0x1.1df46ap-6f, self->PITCH_MAX * 0x1.1df46ap-6f); /* c172_autopilot.aero:86 */
+        float32_t pitch_error = self->pitch_cmd - self->pitch; /* c172_autopilot.aero:88 */
+        self->pitch_integral = aero_clamp_f32(self->pitch_integral + (pitch_error * dt), (-0x1p+0f), 0x1p+0f); /* c172_autopilot.aero:89 */
+        self->elevator = aero_clamp_f32(((self->K_Q * self->pitch_rate) - (self->K_PITCH * pitch_error)) - (self->K_PITCH_I * self->pitch_integral), (-0x1p+0f), 0x1p+0f); /* c172_autopilot.aero:90 */
+        float32_t psi_error = c172_autopilot_Autopilot_heading_error(self->heading_cmd * 0x1.1df46ap-6f, self->heading); /* c172_autopilot.aero:92 */
+        if (fabsf(psi_error) < (self->HEADING_CAPTURE * 0x1.1df46ap-6f)) { /* c172_autopilot.aero:93 */
+            self->heading_integral = aero_clamp_f32(self->heading_integral + (psi_error * dt), (-0x1.99999ap-3f), 0x1.99999ap-3f); /* c172_autopilot.aero:94 */
         }
-        self->bank_cmd = aero_clamp_f32((self->K_HEADING * psi_error) + (self->K_HEADING_I * self->heading_integral), -(self->BANK_MAX * 0x1.1df46ap-6f), self->BANK_MAX * 0x1.1df46ap-6f);
-        float32_t roll_error = self->bank_cmd - self->roll;
-        self->roll_integral = aero_clamp_f32(self->roll_integral + (roll_error * dt), (-0x1p-1f), 0x1p-1f);
-        self->aileron = aero_clamp_f32(((self->K_ROLL * roll_error) + (self->K_ROLL_I * self->roll_integral)) - (self->K_P * self->roll_rate), (-0x1p+0f), 0x1p+0f);
-        float32_t speed_error = self->airspeed_cmd - self->airspeed;
-        self->speed_integral = aero_clamp_f32(self->speed_integral + (speed_error * dt), (-0x1.9p+5f), 0x1.9p+5f);
-        self->throttle = aero_clamp_f32((self->THROTTLE_TRIM + (self->K_SPEED * speed_error)) + (self->K_SPEED_I * self->speed_integral), 0x0p+0f, 0x1p+0f);
+        self->bank_cmd = aero_clamp_f32((self->K_HEADING * psi_error) + (self->K_HEADING_I * self->heading_integral), -(self->BANK_MAX * 0x1.1df46ap-6f), self->BANK_MAX * 0x1.1df46ap-6f); /* c172_autopilot.aero:96 */
+        float32_t roll_error = self->bank_cmd - self->roll; /* c172_autopilot.aero:98 */
+        self->roll_integral = aero_clamp_f32(self->roll_integral + (roll_error * dt), (-0x1p-1f), 0x1p-1f); /* c172_autopilot.aero:99 */
+        self->aileron = aero_clamp_f32(((self->K_ROLL * roll_error) + (self->K_ROLL_I * self->roll_integral)) - (self->K_P * self->roll_rate), (-0x1p+0f), 0x1p+0f); /* c172_autopilot.aero:100 */
+        float32_t speed_error = self->airspeed_cmd - self->airspeed; /* c172_autopilot.aero:102 */
+        self->speed_integral = aero_clamp_f32(self->speed_integral + (speed_error * dt), (-0x1.9p+5f), 0x1.9p+5f); /* c172_autopilot.aero:103 */
+        self->throttle = aero_clamp_f32((self->THROTTLE_TRIM + (self->K_SPEED * speed_error)) + (self->K_SPEED_I * self->speed_integral), 0x0p+0f, 0x1p+0f); /* c172_autopilot.aero:104 */
     }
 }
 

@@ -25,24 +25,24 @@ void conversions_AirData_init(conversions_AirData_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 float64_t conversions_AirData_mean(float64_t a, float64_t b)
 {
-    return (a + b) / 0x1p+1;
+    return (a + b) / 0x1p+1; /* conversions.aero:22 */
 }
 
 /* LOOP sample PERIOD 0.02 s */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void conversions_AirData_step_sample(conversions_AirData_t *self)
 {
-    self->airspeed = self->airspeed_kt * 0x1.07654320fedccp-1;
-    self->altitude = self->altitude_ft * 0x1.381d7dbf487fdp-2;
-    self->impulse_si = self->impulse * 0x1.1cafa9b6b9dd7p+2;
-    self->prop_omega = self->prop_speed * 0x1.acee9f37bebd6p-4;
-    self->history[self->next] = self->airspeed;
-    self->next = aero_mod_i32(aero_add_i32(self->next, 1), 8);
-    float64_t total = 0x0p+0;
-    for (int32_t i = 0; i < 8; i++) {
-        total = total + self->history[i];
+    self->airspeed = self->airspeed_kt * 0x1.07654320fedccp-1; /* conversions.aero:26 */
+    self->altitude = self->altitude_ft * 0x1.381d7dbf487fdp-2; /* conversions.aero:27 */
+    self->impulse_si = self->impulse * 0x1.1cafa9b6b9dd7p+2; /* conversions.aero:28 */
+    self->prop_omega = self->prop_speed * 0x1.acee9f37bebd6p-4; /* conversions.aero:29 */
+    self->history[self->next] = self->airspeed; /* conversions.aero:30 */
+    self->next = aero_mod_i32(aero_add_i32(self->next, 1), 8); /* conversions.aero:31 */
+    float64_t total = 0x0p+0; /* conversions.aero:32 */
+    for (int32_t i = 0; i < 8; i++) { /* conversions.aero:33 */
+        total = total + self->history[i]; /* conversions.aero:34 */
     }
-    self->mean_airspeed = conversions_AirData_mean(total / 0x1p+3, self->airspeed);
+    self->mean_airspeed = conversions_AirData_mean(total / 0x1p+3, self->airspeed); /* conversions.aero:36 */
 }
 
 /* one base tick: every loop due at this tick, in order of increasing period */

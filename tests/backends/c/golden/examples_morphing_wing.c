@@ -25,28 +25,28 @@ void morphing_wing_SensorMonitor_init(morphing_wing_SensorMonitor_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 bool morphing_wing_SensorMonitor_within(float32_t x, float32_t low, float32_t high)
 {
-    return (aero_is_finite_f32(x) && (x >= low)) && (x <= high);
+    return (aero_is_finite_f32(x) && (x >= low)) && (x <= high); /* morphing_wing.aero:50 */
 }
 
 /* PROC check(cl: F32, v: F32@m/s, span: F32@m, camber: F32) -> BOOL */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 bool morphing_wing_SensorMonitor_check(morphing_wing_SensorMonitor_t *self, float32_t cl, float32_t v, float32_t span, float32_t camber)
 {
-    const bool t1 = morphing_wing_SensorMonitor_within(cl, self->CL_LOW, self->CL_HIGH);
-    bool t3 = t1;
-    if (t3) {
-        t3 = morphing_wing_SensorMonitor_within(v, self->V_LOW, self->V_HIGH);
+    const bool t1 = morphing_wing_SensorMonitor_within(cl, self->CL_LOW, self->CL_HIGH); /* morphing_wing.aero:54 */
+    bool t3 = t1; /* morphing_wing.aero:54 */
+    if (t3) { /* morphing_wing.aero:54 */
+        t3 = morphing_wing_SensorMonitor_within(v, self->V_LOW, self->V_HIGH); /* morphing_wing.aero:54 */
     }
-    bool t5 = t3;
-    if (t5) {
-        t5 = morphing_wing_SensorMonitor_within(span, self->SPAN_LOW, self->SPAN_HIGH);
+    bool t5 = t3; /* morphing_wing.aero:54 */
+    if (t5) { /* morphing_wing.aero:54 */
+        t5 = morphing_wing_SensorMonitor_within(span, self->SPAN_LOW, self->SPAN_HIGH); /* morphing_wing.aero:54 */
     }
-    bool t7 = t5;
-    if (t7) {
-        t7 = morphing_wing_SensorMonitor_within(camber, self->CAMBER_LOW, self->CAMBER_HIGH);
+    bool t7 = t5; /* morphing_wing.aero:54 */
+    if (t7) { /* morphing_wing.aero:54 */
+        t7 = morphing_wing_SensorMonitor_within(camber, self->CAMBER_LOW, self->CAMBER_HIGH); /* morphing_wing.aero:54 */
     }
-    self->last_valid = t7;
-    return self->last_valid;
+    self->last_valid = t7; /* morphing_wing.aero:54 */
+    return self->last_valid; /* morphing_wing.aero:55 */
 }
 
 /* PARAMs to their defaults, STATE and OUTPUT to their initial values */
@@ -62,27 +62,27 @@ void morphing_wing_LowPass_init(morphing_wing_LowPass_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void morphing_wing_LowPass_prime(morphing_wing_LowPass_t *self, float32_t u)
 {
-    self->y = u;
-    self->primed = true;
+    self->y = u; /* morphing_wing.aero:68 */
+    self->primed = true; /* morphing_wing.aero:69 */
 }
 
 /* PROC update(u: F32, dt: F32@s) -> F32 */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 float32_t morphing_wing_LowPass_update(morphing_wing_LowPass_t *self, float32_t u, float32_t dt)
 {
-    if (self->primed) {
-        self->y = self->y + ((dt / (self->TAU + dt)) * (u - self->y));
+    if (self->primed) { /* morphing_wing.aero:73 */
+        self->y = self->y + ((dt / (self->TAU + dt)) * (u - self->y)); /* morphing_wing.aero:74 */
     } else {
-        morphing_wing_LowPass_prime(self, u);
+        morphing_wing_LowPass_prime(self, u); /* morphing_wing.aero:76 */
     }
-    return self->y;
+    return self->y; /* morphing_wing.aero:78 */
 }
 
 /* PROC release() */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void morphing_wing_LowPass_release(morphing_wing_LowPass_t *self)
 {
-    self->primed = false;
+    self->primed = false; /* morphing_wing.aero:82 */
 }
 
 /* PARAMs to their defaults, STATE and OUTPUT to their initial values */
@@ -99,21 +99,21 @@ void morphing_wing_SpanPI_init(morphing_wing_SpanPI_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void morphing_wing_SpanPI_engage(morphing_wing_SpanPI_t *self, float32_t span_now, float32_t error)
 {
-    self->integral = (span_now - 0x1.b33334p-1f) - (self->KP * error);
+    self->integral = (span_now - 0x1.b33334p-1f) - (self->KP * error); /* morphing_wing.aero:97 */
 }
 
 /* PROC command(error: F32, dt: F32@s) -> F32@m */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 float32_t morphing_wing_SpanPI_command(morphing_wing_SpanPI_t *self, float32_t error, float32_t dt)
 {
-    float32_t proposed = (0x1.b33334p-1f + (self->KP * error)) + self->integral;
-    bool pushing_out = (proposed >= 0x1p+0f) && (error > 0x0p+0f);
-    bool pushing_in = (proposed <= 0x1.666666p-1f) && (error < 0x0p+0f);
-    self->saturated = pushing_out || pushing_in;
-    if (!self->saturated) {
-        self->integral = self->integral + ((self->KI * error) * dt);
+    float32_t proposed = (0x1.b33334p-1f + (self->KP * error)) + self->integral; /* morphing_wing.aero:101 */
+    bool pushing_out = (proposed >= 0x1p+0f) && (error > 0x0p+0f); /* morphing_wing.aero:102 */
+    bool pushing_in = (proposed <= 0x1.666666p-1f) && (error < 0x0p+0f); /* morphing_wing.aero:103 */
+    self->saturated = pushing_out || pushing_in; /* morphing_wing.aero:104 */
+    if (!self->saturated) { /* morphing_wing.aero:105 */
+        self->integral = self->integral + ((self->KI * error) * dt); /* morphing_wing.aero:106 */
     }
-    return aero_clamp_f32((0x1.b33334p-1f + (self->KP * error)) + self->integral, 0x1.666666p-1f, 0x1p+0f);
+    return aero_clamp_f32((0x1.b33334p-1f + (self->KP * error)) + self->integral, 0x1.666666p-1f, 0x1p+0f); /* morphing_wing.aero:108 */
 }
 
 /* PARAMs to their defaults, STATE and OUTPUT to their initial values */
@@ -129,8 +129,8 @@ void morphing_wing_CamberScheduler_init(morphing_wing_CamberScheduler_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 float32_t morphing_wing_CamberScheduler_eta(const morphing_wing_CamberScheduler_t *self, float32_t speed_ratio)
 {
-    float32_t eta_star = self->ETA_BASE * (0x1p+0f + (self->ETA_GAIN / ((speed_ratio * speed_ratio) + self->SPEED_OFFSET)));
-    return aero_clamp_f32(eta_star, 0x1.eb851ep-4f, 0x1.eb851ep-3f);
+    float32_t eta_star = self->ETA_BASE * (0x1p+0f + (self->ETA_GAIN / ((speed_ratio * speed_ratio) + self->SPEED_OFFSET))); /* morphing_wing.aero:119 */
+    return aero_clamp_f32(eta_star, 0x1.eb851ep-4f, 0x1.eb851ep-3f); /* morphing_wing.aero:120 */
 }
 
 /* PARAMs to their defaults, STATE and OUTPUT to their initial values */
@@ -164,59 +164,59 @@ void morphing_wing_MorphingWingController_init(morphing_wing_MorphingWingControl
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 float32_t morphing_wing_MorphingWingController_slew(float32_t current, float32_t target, float32_t max_step)
 {
-    return current + aero_clamp_f32(target - current, -max_step, max_step);
+    return current + aero_clamp_f32(target - current, -max_step, max_step); /* morphing_wing.aero:163 */
 }
 
 /* PROC fly(dt: F32@s) */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void morphing_wing_MorphingWingController_fly(morphing_wing_MorphingWingController_t *self, float32_t dt)
 {
-    float32_t cl = morphing_wing_LowPass_update(&self->cl_filter, self->cl_meas, dt);
-    float32_t speed_ratio = morphing_wing_LowPass_update(&self->speed_filter, self->airspeed / 0x1.8p+3f, dt);
-    float32_t error = cl - 0x1.99999ap-1f;
-    if (!self->engaged) {
-        morphing_wing_SpanPI_engage(&self->span_loop, self->span_meas, error);
-        self->engaged = true;
+    float32_t cl = morphing_wing_LowPass_update(&self->cl_filter, self->cl_meas, dt); /* morphing_wing.aero:167 */
+    float32_t speed_ratio = morphing_wing_LowPass_update(&self->speed_filter, self->airspeed / 0x1.8p+3f, dt); /* morphing_wing.aero:168 */
+    float32_t error = cl - 0x1.99999ap-1f; /* morphing_wing.aero:169 */
+    if (!self->engaged) { /* morphing_wing.aero:170 */
+        morphing_wing_SpanPI_engage(&self->span_loop, self->span_meas, error); /* morphing_wing.aero:171 */
+        self->engaged = true; /* morphing_wing.aero:172 */
     }
-    float32_t span_target = morphing_wing_SpanPI_command(&self->span_loop, error, dt);
-    float32_t camber_target = morphing_wing_CamberScheduler_eta(&self->scheduler, speed_ratio);
-    const float32_t t9 = morphing_wing_MorphingWingController_slew(self->span_cmd, span_target, self->SPAN_RATE_MAX * dt);
-    self->span_cmd = aero_clamp_f32(t9, 0x1.666666p-1f, 0x1p+0f);
-    const float32_t t12 = morphing_wing_MorphingWingController_slew(self->camber_cmd, camber_target, self->CAMBER_RATE_MAX * dt);
-    self->camber_cmd = aero_clamp_f32(t12, 0x1.eb851ep-4f, 0x1.eb851ep-3f);
+    float32_t span_target = morphing_wing_SpanPI_command(&self->span_loop, error, dt); /* morphing_wing.aero:174 */
+    float32_t camber_target = morphing_wing_CamberScheduler_eta(&self->scheduler, speed_ratio); /* morphing_wing.aero:175 */
+    const float32_t t9 = morphing_wing_MorphingWingController_slew(self->span_cmd, span_target, self->SPAN_RATE_MAX * dt); /* morphing_wing.aero:176 */
+    self->span_cmd = aero_clamp_f32(t9, 0x1.666666p-1f, 0x1p+0f); /* morphing_wing.aero:176 */
+    const float32_t t12 = morphing_wing_MorphingWingController_slew(self->camber_cmd, camber_target, self->CAMBER_RATE_MAX * dt); /* morphing_wing.aero:177 */
+    self->camber_cmd = aero_clamp_f32(t12, 0x1.eb851ep-4f, 0x1.eb851ep-3f); /* morphing_wing.aero:177 */
 }
 
 /* PROC go_safe(dt: F32@s) */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void morphing_wing_MorphingWingController_go_safe(morphing_wing_MorphingWingController_t *self, float32_t dt)
 {
-    self->span_cmd = morphing_wing_MorphingWingController_slew(self->span_cmd, 0x1.b33334p-1f, self->SPAN_RATE_MAX * dt);
-    self->camber_cmd = morphing_wing_MorphingWingController_slew(self->camber_cmd, 0x1.70a3d8p-3f, self->CAMBER_RATE_MAX * dt);
-    self->engaged = false;
-    morphing_wing_LowPass_release(&self->cl_filter);
-    morphing_wing_LowPass_release(&self->speed_filter);
+    self->span_cmd = morphing_wing_MorphingWingController_slew(self->span_cmd, 0x1.b33334p-1f, self->SPAN_RATE_MAX * dt); /* morphing_wing.aero:183 */
+    self->camber_cmd = morphing_wing_MorphingWingController_slew(self->camber_cmd, 0x1.70a3d8p-3f, self->CAMBER_RATE_MAX * dt); /* morphing_wing.aero:184 */
+    self->engaged = false; /* morphing_wing.aero:185 */
+    morphing_wing_LowPass_release(&self->cl_filter); /* morphing_wing.aero:186 */
+    morphing_wing_LowPass_release(&self->speed_filter); /* morphing_wing.aero:187 */
 }
 
 /* LOOP control PERIOD 0.01 s */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void morphing_wing_MorphingWingController_step_control(morphing_wing_MorphingWingController_t *self)
 {
-    float32_t dt = 0x1.47ae14p-7f;
-    if (morphing_wing_SensorMonitor_check(&self->monitor, self->cl_meas, self->airspeed, self->span_meas, self->camber_meas)) {
-        self->bad_ticks = 0;
-        self->fault = false;
-        morphing_wing_MorphingWingController_fly(self, dt);
-        self->mode = 1;
+    float32_t dt = 0x1.47ae14p-7f; /* morphing_wing.aero:191 */
+    if (morphing_wing_SensorMonitor_check(&self->monitor, self->cl_meas, self->airspeed, self->span_meas, self->camber_meas)) { /* morphing_wing.aero:192 */
+        self->bad_ticks = 0; /* morphing_wing.aero:193 */
+        self->fault = false; /* morphing_wing.aero:194 */
+        morphing_wing_MorphingWingController_fly(self, dt); /* morphing_wing.aero:195 */
+        self->mode = 1; /* morphing_wing.aero:196 */
     } else if (self->mode == 0) {
-        self->fault = true;
+        self->fault = true; /* morphing_wing.aero:198 */
     } else {
-        self->bad_ticks = aero_min_i32(aero_add_i32(self->bad_ticks, 1), 50);
-        self->fault = true;
-        if (self->bad_ticks >= 50) {
-            morphing_wing_MorphingWingController_go_safe(self, dt);
-            self->mode = 3;
+        self->bad_ticks = aero_min_i32(aero_add_i32(self->bad_ticks, 1), 50); /* morphing_wing.aero:200 */
+        self->fault = true; /* morphing_wing.aero:201 */
+        if (self->bad_ticks >= 50) { /* morphing_wing.aero:202 */
+            morphing_wing_MorphingWingController_go_safe(self, dt); /* morphing_wing.aero:203 */
+            self->mode = 3; /* morphing_wing.aero:204 */
         } else {
-            self->mode = 2;
+            self->mode = 2; /* morphing_wing.aero:206 */
         }
     }
 }

@@ -26,16 +26,16 @@ void multirate_Attitude_init(multirate_Attitude_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void multirate_Attitude_step_inner(multirate_Attitude_t *self)
 {
-    self->torque = aero_clamp_f32(self->K_RATE * (self->rate_ref - self->rate), -self->TORQUE_MAX, self->TORQUE_MAX);
-    self->ticks = aero_mod_i32(aero_add_i32(self->ticks, 1), 1000);
+    self->torque = aero_clamp_f32(self->K_RATE * (self->rate_ref - self->rate), -self->TORQUE_MAX, self->TORQUE_MAX); /* multirate.aero:23 */
+    self->ticks = aero_mod_i32(aero_add_i32(self->ticks, 1), 1000); /* multirate.aero:24 */
 }
 
 /* LOOP outer PERIOD 0.04 s, every 4 base ticks */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void multirate_Attitude_step_outer(multirate_Attitude_t *self)
 {
-    float32_t err = (self->angle_ref - self->angle) * 0x1.1df46ap-6f;
-    self->rate_ref = self->K_ANGLE * err;
+    float32_t err = (self->angle_ref - self->angle) * 0x1.1df46ap-6f; /* multirate.aero:18 */
+    self->rate_ref = self->K_ANGLE * err; /* multirate.aero:19 */
 }
 
 /* one base tick: every loop due at this tick, in order of increasing period */

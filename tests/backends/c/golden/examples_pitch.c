@@ -23,16 +23,16 @@ void pitch_PitchPI_init(pitch_PitchPI_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 float32_t pitch_PitchPI_saturate(float32_t x, float32_t limit)
 {
-    return aero_clamp_f32(x, -limit, limit);
+    return aero_clamp_f32(x, -limit, limit); /* pitch.aero:19 */
 }
 
 /* LOOP control PERIOD 0.01 s */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void pitch_PitchPI_step_control(pitch_PitchPI_t *self)
 {
-    float32_t err = self->pitch_ref - self->pitch;
-    self->integral = self->integral + (err * 0x1.47ae14p-7f);
-    self->rate_cmd = pitch_PitchPI_saturate((self->KP * err) + (self->KI * self->integral), self->RATE_MAX);
+    float32_t err = self->pitch_ref - self->pitch; /* pitch.aero:23 */
+    self->integral = self->integral + (err * 0x1.47ae14p-7f); /* pitch.aero:24 */
+    self->rate_cmd = pitch_PitchPI_saturate((self->KP * err) + (self->KI * self->integral), self->RATE_MAX); /* pitch.aero:25 */
 }
 
 /* one base tick: every loop due at this tick, in order of increasing period */

@@ -22,51 +22,51 @@ void breaks_Search_init(breaks_Search_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 bool breaks_Search_above(breaks_Search_t *self, int32_t k, float32_t h)
 {
-    self->inner_runs = aero_add_i32(self->inner_runs, 1);
-    const float32_t t3 = self->table[aero_index(aero_mod_i32(k, 8), 8, 15, &self->aero_fault)];
-    return t3 > h;
+    self->inner_runs = aero_add_i32(self->inner_runs, 1); /* breaks.aero:14 */
+    const float32_t t3 = self->table[aero_index(aero_mod_i32(k, 8), 8, 15, &self->aero_fault)]; /* breaks.aero:15 */
+    return t3 > h; /* breaks.aero:15 */
 }
 
 /* LOOP fill PERIOD 0.01 s */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void breaks_Search_step_fill(breaks_Search_t *self)
 {
-    for (int32_t i = 0; i < 8; i++) {
-        self->table[i] = (float32_t)i * 0x1p-1f;
+    for (int32_t i = 0; i < 8; i++) { /* breaks.aero:19 */
+        self->table[i] = (float32_t)i * 0x1p-1f; /* breaks.aero:20 */
     }
-    self->first_square = (-1);
-    for (int32_t i = 0; i < 20; i++) {
-        if (aero_mul_i32(i, i) > self->limit) {
-            self->first_square = i;
-            break;
+    self->first_square = (-1); /* breaks.aero:23 */
+    for (int32_t i = 0; i < 20; i++) { /* breaks.aero:24 */
+        if (aero_mul_i32(i, i) > self->limit) { /* breaks.aero:25 */
+            self->first_square = i; /* breaks.aero:26 */
+            break; /* breaks.aero:27 */
         }
     }
-    self->spins = 0;
-    self->inner_runs = 0;
-    while (self->spins < 1000) {
-        self->spins = aero_add_i32(self->spins, 1);
-        for (int32_t j = 0; j < 5; j++) {
-            if (j >= self->spins) {
-                break;
+    self->spins = 0; /* breaks.aero:31 */
+    self->inner_runs = 0; /* breaks.aero:32 */
+    while (self->spins < 1000) { /* breaks.aero:33 */
+        self->spins = aero_add_i32(self->spins, 1); /* breaks.aero:34 */
+        for (int32_t j = 0; j < 5; j++) { /* breaks.aero:35 */
+            if (j >= self->spins) { /* breaks.aero:36 */
+                break; /* breaks.aero:37 */
             }
-            self->inner_runs = aero_add_i32(self->inner_runs, 1);
+            self->inner_runs = aero_add_i32(self->inner_runs, 1); /* breaks.aero:39 */
         }
-        if (self->spins >= self->limit) {
-            break;
+        if (self->spins >= self->limit) { /* breaks.aero:41 */
+            break; /* breaks.aero:42 */
         }
     }
-    int32_t k = 0;
-    self->depth = 0x0p+0f;
+    int32_t k = 0; /* breaks.aero:46 */
+    self->depth = 0x0p+0f; /* breaks.aero:47 */
     /* cppcheck-suppress misra-c2012-15.4 ; DEV-C003 a BREAK of the source beside the loop's own exit */
-    for (;;) {
-        const bool t10 = breaks_Search_above(self, k, self->level);
-        if (!(!t10)) {
-            break;
+    for (;;) { /* breaks.aero:48 */
+        const bool t10 = breaks_Search_above(self, k, self->level); /* breaks.aero:48 */
+        if (!(!t10)) { /* breaks.aero:48 */
+            break; /* breaks.aero:48 */
         }
-        self->depth = self->depth + 0x1p-1f;
-        k = aero_add_i32(k, 1);
-        if (k >= 8) {
-            break;
+        self->depth = self->depth + 0x1p-1f; /* breaks.aero:49 */
+        k = aero_add_i32(k, 1); /* breaks.aero:50 */
+        if (k >= 8) { /* breaks.aero:51 */
+            break; /* breaks.aero:52 */
         }
     }
 }

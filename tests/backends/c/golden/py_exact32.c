@@ -30,19 +30,19 @@ void exact32_Filter_init(exact32_Filter_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void exact32_Filter_step_run(exact32_Filter_t *self)
 {
-    self->total = self->x + (self->y * 0x1.99999ap-4f);
-    self->product = (self->x * self->y) - ((self->GAIN * self->x) * self->x);
-    self->ratio = self->x / self->y;
-    self->feet = self->x * 0x1.a3f29p+1f;
-    self->narrowed = (float32_t)self->wide + self->x;
-    self->counted = (float32_t)self->n * 0x1.99999ap-4f;
-    self->root = sqrtf((self->x * self->x) + (self->y * self->y));
-    self->waves = aero_sinf(self->x / 0x1p+0f) + aero_cosf(self->y / 0x1p+0f);
-    self->angle = aero_atan2f(self->y, self->x);
-    self->growth = aero_expf(self->ratio * 0x1.47ae14p-7f) + aero_logf(fabsf(self->ratio) + 0x1p+0f);
-    self->distance = aero_hypotf(self->x, self->y);
-    self->smooth = self->smooth + (self->GAIN * (self->x - self->smooth));
-    self->widened = (float64_t)self->smooth * 0x1.999999999999ap-4;
+    self->total = self->x + (self->y * 0x1.99999ap-4f); /* exact32.aero:28 */
+    self->product = (self->x * self->y) - ((self->GAIN * self->x) * self->x); /* exact32.aero:29 */
+    self->ratio = self->x / self->y; /* exact32.aero:30 */
+    self->feet = self->x * 0x1.a3f29p+1f; /* exact32.aero:31 */
+    self->narrowed = (float32_t)self->wide + self->x; /* exact32.aero:32 */
+    self->counted = (float32_t)self->n * 0x1.99999ap-4f; /* exact32.aero:33 */
+    self->root = sqrtf((self->x * self->x) + (self->y * self->y)); /* exact32.aero:34 */
+    self->waves = aero_sinf(self->x / 0x1p+0f) + aero_cosf(self->y / 0x1p+0f); /* exact32.aero:35 */
+    self->angle = aero_atan2f(self->y, self->x); /* exact32.aero:36 */
+    self->growth = aero_expf(self->ratio * 0x1.47ae14p-7f) + aero_logf(fabsf(self->ratio) + 0x1p+0f); /* exact32.aero:37 */
+    self->distance = aero_hypotf(self->x, self->y); /* exact32.aero:38 */
+    self->smooth = self->smooth + (self->GAIN * (self->x - self->smooth)); /* exact32.aero:39 */
+    self->widened = (float64_t)self->smooth * 0x1.999999999999ap-4; /* exact32.aero:40 */
 }
 
 /* one base tick: every loop due at this tick, in order of increasing period */

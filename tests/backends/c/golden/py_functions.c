@@ -12,138 +12,138 @@ void functions_Math_init(functions_Math_t *self)
 /* PROC sin32(x: F32) -> F32 */
 float32_t functions_Math_sin32(float32_t x)
 {
-    return aero_sinf(x);
+    return aero_sinf(x); /* functions.aero:7 */
 }
 
 /* PROC cos32(x: F32) -> F32 */
 float32_t functions_Math_cos32(float32_t x)
 {
-    return aero_cosf(x);
+    return aero_cosf(x); /* functions.aero:10 */
 }
 
 /* PROC atan2_32(y: F32, x: F32) -> F32 */
 float32_t functions_Math_atan2_32(float32_t y, float32_t x)
 {
-    return aero_atan2f(y, x);
+    return aero_atan2f(y, x); /* functions.aero:13 */
 }
 
 /* PROC exp32(x: F32) -> F32 */
 float32_t functions_Math_exp32(float32_t x)
 {
-    return aero_expf(x);
+    return aero_expf(x); /* functions.aero:16 */
 }
 
 /* PROC hypot32(a: F32, b: F32) -> F32 */
 float32_t functions_Math_hypot32(float32_t a, float32_t b)
 {
-    return aero_hypotf(a, b);
+    return aero_hypotf(a, b); /* functions.aero:19 */
 }
 
 /* PROC sqrt32(x: F32) -> F32 */
 float32_t functions_Math_sqrt32(float32_t x)
 {
-    return sqrtf(x);
+    return sqrtf(x); /* functions.aero:22 */
 }
 
 /* PROC sin64(x: F64) -> F64 */
 float64_t functions_Math_sin64(float64_t x)
 {
-    return aero_sin(x);
+    return aero_sin(x); /* functions.aero:25 */
 }
 
 /* PROC tan64(x: F64) -> F64 */
 float64_t functions_Math_tan64(float64_t x)
 {
-    return aero_tan(x);
+    return aero_tan(x); /* functions.aero:28 */
 }
 
 /* PROC asin64(x: F64) -> F64 */
 float64_t functions_Math_asin64(float64_t x)
 {
-    return aero_asin(x);
+    return aero_asin(x); /* functions.aero:31 */
 }
 
 /* PROC acos64(x: F64) -> F64 */
 float64_t functions_Math_acos64(float64_t x)
 {
-    return aero_acos(x);
+    return aero_acos(x); /* functions.aero:34 */
 }
 
 /* PROC atan64(x: F64) -> F64 */
 float64_t functions_Math_atan64(float64_t x)
 {
-    return aero_atan(x);
+    return aero_atan(x); /* functions.aero:37 */
 }
 
 /* PROC exp64(x: F64) -> F64 */
 float64_t functions_Math_exp64(float64_t x)
 {
-    return aero_exp(x);
+    return aero_exp(x); /* functions.aero:40 */
 }
 
 /* PROC log64(x: F64) -> F64 */
 float64_t functions_Math_log64(float64_t x)
 {
-    return aero_log(x);
+    return aero_log(x); /* functions.aero:43 */
 }
 
 /* PROC sqrt64(x: F64) -> F64 */
 float64_t functions_Math_sqrt64(float64_t x)
 {
-    return sqrt(x);
+    return sqrt(x); /* functions.aero:46 */
 }
 
 /* PROC floor64(x: F64) -> F64 */
 float64_t functions_Math_floor64(float64_t x)
 {
-    return floor(x);
+    return floor(x); /* functions.aero:49 */
 }
 
 /* PROC abs64(x: F64) -> F64 */
 float64_t functions_Math_abs64(float64_t x)
 {
-    return fabs(x);
+    return fabs(x); /* functions.aero:52 */
 }
 
 /* PROC smaller(a: F64, b: F64) -> F64 */
 float64_t functions_Math_smaller(float64_t a, float64_t b)
 {
-    return aero_min_f64(a, b);
+    return aero_min_f64(a, b); /* functions.aero:55 */
 }
 
 /* PROC larger(a: F64, b: F64) -> F64 */
 float64_t functions_Math_larger(float64_t a, float64_t b)
 {
-    return aero_max_f64(a, b);
+    return aero_max_f64(a, b); /* functions.aero:58 */
 }
 
 /* PROC limit(x: F64, lo: F64, hi: F64) -> F64 */
 float64_t functions_Math_limit(float64_t x, float64_t lo, float64_t hi)
 {
-    return aero_clamp_f64(x, lo, hi);
+    return aero_clamp_f64(x, lo, hi); /* functions.aero:61 */
 }
 
 /* PROC nan_check(x: F64) -> BOOL */
 bool functions_Math_nan_check(float64_t x)
 {
-    return aero_is_nan_f64(x);
+    return aero_is_nan_f64(x); /* functions.aero:64 */
 }
 
 /* PROC finite_check(x: F64) -> BOOL */
 bool functions_Math_finite_check(float64_t x)
 {
-    return aero_is_finite_f64(x);
+    return aero_is_finite_f64(x); /* functions.aero:67 */
 }
 
 /* PROC cube_root(x: F64) -> F64 */
 float64_t functions_Math_cube_root(float64_t x)
 {
-    return aero_exp(aero_log(x) * 0x1.5555555555555p-2);
+    return aero_exp(aero_log(x) * 0x1.5555555555555p-2); /* functions.aero:70 */
 }
 
 /* PROC norm_squared(a: F64, b: F64) -> F64 */
 float64_t functions_Math_norm_squared(float64_t a, float64_t b)
 {
-    const float64_t t1 = a + b;
-    return t1 * t1;
+    const float64_t t1 = a + b; /* functions.aero:73 */
+    return t1 * t1; /* functions.aero:73 */
 }

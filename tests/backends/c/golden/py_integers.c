@@ -12,113 +12,113 @@ void integers_Arith_init(integers_Arith_t *self)
 /* PROC floor_div(a: I32, b: I32) -> I32 */
 int32_t integers_Arith_floor_div(int32_t a, int32_t b)
 {
-    return aero_div_i32(a, b);
+    return aero_div_i32(a, b); /* integers.aero:7 */
 }
 
 /* PROC floor_mod(a: I32, b: I32) -> I32 */
 int32_t integers_Arith_floor_mod(int32_t a, int32_t b)
 {
-    return aero_mod_i32(a, b);
+    return aero_mod_i32(a, b); /* integers.aero:10 */
 }
 
 /* PROC mod_by_3(a: I32) -> I32 */
 int32_t integers_Arith_mod_by_3(int32_t a)
 {
-    return aero_mod_i32(a, 3);
+    return aero_mod_i32(a, 3); /* integers.aero:13 */
 }
 
 /* PROC div_by_minus_1(a: I32) -> I32 */
 int32_t integers_Arith_div_by_minus_1(int32_t a)
 {
-    return aero_div_i32(a, (-1));
+    return aero_div_i32(a, (-1)); /* integers.aero:16 */
 }
 
 /* PROC add(a: I32, b: I32) -> I32 */
 int32_t integers_Arith_add(int32_t a, int32_t b)
 {
-    return aero_add_i32(a, b);
+    return aero_add_i32(a, b); /* integers.aero:19 */
 }
 
 /* PROC sub(a: I32, b: I32) -> I32 */
 int32_t integers_Arith_sub(int32_t a, int32_t b)
 {
-    return aero_sub_i32(a, b);
+    return aero_sub_i32(a, b); /* integers.aero:22 */
 }
 
 /* PROC mul(a: I32, b: I32) -> I32 */
 int32_t integers_Arith_mul(int32_t a, int32_t b)
 {
-    return aero_mul_i32(a, b);
+    return aero_mul_i32(a, b); /* integers.aero:25 */
 }
 
 /* PROC negate(a: I32) -> I32 */
 int32_t integers_Arith_negate(int32_t a)
 {
-    return aero_neg_i32(a);
+    return aero_neg_i32(a); /* integers.aero:28 */
 }
 
 /* PROC magnitude(a: I32) -> I32 */
 int32_t integers_Arith_magnitude(int32_t a)
 {
-    return aero_abs_i32(a);
+    return aero_abs_i32(a); /* integers.aero:31 */
 }
 
 /* PROC to_i32(x: F64) -> I32 */
 int32_t integers_Arith_to_i32(float64_t x)
 {
-    return aero_i32_from_f64(x);
+    return aero_i32_from_f64(x); /* integers.aero:34 */
 }
 
 /* PROC to_i32_f32(x: F32) -> I32 */
 int32_t integers_Arith_to_i32_f32(float32_t x)
 {
-    return aero_i32_from_f32(x);
+    return aero_i32_from_f32(x); /* integers.aero:37 */
 }
 
 /* PROC divide(x: F64, y: F64) -> F64 */
 float64_t integers_Arith_divide(float64_t x, float64_t y)
 {
-    return x / y;
+    return x / y; /* integers.aero:40 */
 }
 
 /* PROC half(x: F64) -> F64 */
 float64_t integers_Arith_half(float64_t x)
 {
-    return x / 0x1p+1;
+    return x / 0x1p+1; /* integers.aero:43 */
 }
 
 /* PROC divide32(x: F32, y: F32) -> F32 */
 float32_t integers_Arith_divide32(float32_t x, float32_t y)
 {
-    return x / y;
+    return x / y; /* integers.aero:46 */
 }
 
 /* PROC to_float(i: I32) -> F64 */
 float64_t integers_Arith_to_float(int32_t i)
 {
-    return (float64_t)i;
+    return (float64_t)i; /* integers.aero:49 */
 }
 
 /* PROC next_of(n: I32) -> I32 */
 int32_t integers_Arith_next_of(int32_t n)
 {
-    return aero_add_i32(n, 1);
+    return aero_add_i32(n, 1); /* integers.aero:53 */
 }
 
 /* PROC small() -> I32 */
 int32_t integers_Arith_small(void)
 {
-    int32_t n = 3;
-    return aero_add_i32(n, 1);
+    int32_t n = 3; /* integers.aero:56 */
+    return aero_add_i32(n, 1); /* integers.aero:57 */
 }
 
 /* PROC counter_wraps(start: I32, steps: I32) -> I32 */
 int32_t integers_Arith_counter_wraps(int32_t start, int32_t steps)
 {
-    int32_t n = start;
-    const int32_t t2 = steps;
-    for (int32_t k = 0; k < t2; k++) {
-        n = aero_add_i32(n, 1);
+    int32_t n = start; /* integers.aero:60 */
+    const int32_t t2 = steps; /* integers.aero:61 */
+    for (int32_t k = 0; k < t2; k++) { /* integers.aero:61 */
+        n = aero_add_i32(n, 1); /* integers.aero:62 */
     }
-    return n;
+    return n; /* integers.aero:64 */
 }

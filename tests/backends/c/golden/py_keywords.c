@@ -27,25 +27,25 @@ void keywords_lambda_init(keywords_lambda_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 float32_t keywords_lambda_def(const keywords_lambda_t *self, float32_t None, float32_t user_t3)
 {
-    float32_t float_ = (None * self->class) + user_t3;
-    return float_;
+    float32_t float_ = (None * self->class) + user_t3; /* keywords.aero:21 */
+    return float_; /* keywords.aero:22 */
 }
 
 /* LOOP fast PERIOD 0.01 s, every base tick */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void keywords_lambda_step_fast(keywords_lambda_t *self)
 {
-    self->return_ = keywords_lambda_def(self, self->step, 0x1p+1f);
-    self->step_fast = aero_add_i32(self->step_fast, 7);
-    self->user_tick = aero_add_i32(self->user_tick, self->print);
+    self->return_ = keywords_lambda_def(self, self->step, 0x1p+1f); /* keywords.aero:26 */
+    self->step_fast = aero_add_i32(self->step_fast, 7); /* keywords.aero:27 */
+    self->user_tick = aero_add_i32(self->user_tick, self->print); /* keywords.aero:28 */
 }
 
 /* LOOP slow PERIOD 0.02 s, every 2 base ticks */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void keywords_lambda_step_slow(keywords_lambda_t *self)
 {
-    self->user__slots__ = aero_add_i32(self->user__slots__, 1);
-    self->l = aero_add_i32(self->l, self->Pool);
+    self->user__slots__ = aero_add_i32(self->user__slots__, 1); /* keywords.aero:32 */
+    self->l = aero_add_i32(self->l, self->Pool); /* keywords.aero:33 */
 }
 
 /* one base tick: every loop due at this tick, in order of increasing period */
@@ -70,8 +70,8 @@ void keywords_Holder_init(keywords_Holder_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void keywords_Holder_step_tick(keywords_Holder_t *self)
 {
-    self->lambda.step = 0x1p+1f;
-    self->seen = self->lambda.return_ + self->lambda.self;
+    self->lambda.step = 0x1p+1f; /* keywords.aero:41 */
+    self->seen = self->lambda.return_ + self->lambda.self; /* keywords.aero:42 */
 }
 
 /* one base tick: every loop due at this tick, in order of increasing period */

@@ -17,37 +17,37 @@ void logic_Flow_init(logic_Flow_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 float64_t logic_Flow_bump(logic_Flow_t *self)
 {
-    self->calls = aero_add_i32(self->calls, 1);
-    self->total = self->total + 0x1p+0;
-    return 0x1.4p+3;
+    self->calls = aero_add_i32(self->calls, 1); /* logic.aero:13 */
+    self->total = self->total + 0x1p+0; /* logic.aero:14 */
+    return 0x1.4p+3; /* logic.aero:15 */
 }
 
 /* PROC positive_call(v: F64) -> BOOL */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 bool logic_Flow_positive_call(logic_Flow_t *self, float64_t v)
 {
-    self->calls = aero_add_i32(self->calls, 1);
-    return v > 0x0p+0;
+    self->calls = aero_add_i32(self->calls, 1); /* logic.aero:19 */
+    return v > 0x0p+0; /* logic.aero:20 */
 }
 
 /* PROC classify(v: F64) -> I32 */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 int32_t logic_Flow_classify(logic_Flow_t *self, float64_t v)
 {
-    if (v < (-0x1p+0)) {
+    if (v < (-0x1p+0)) { /* logic.aero:24 */
         /* cppcheck-suppress misra-c2012-15.5 ; DEV-C002 a RETURN before the end of a PROC is an early return in C too */
-        return (-1);
+        return (-1); /* logic.aero:25 */
     } else {
-        const bool t2 = logic_Flow_positive_call(self, v);
-        if (t2 && (v > 0x1p+0)) {
+        const bool t2 = logic_Flow_positive_call(self, v); /* logic.aero:26 */
+        if (t2 && (v > 0x1p+0)) { /* logic.aero:26 */
             /* cppcheck-suppress misra-c2012-15.5 ; DEV-C002 a RETURN before the end of a PROC is an early return in C too */
-            return 1;
+            return 1; /* logic.aero:27 */
         } else if (((v + 0x1p+0) * (v + 0x1p+0)) < 0x1p-1) {
             /* cppcheck-suppress misra-c2012-15.5 ; DEV-C002 a RETURN before the end of a PROC is an early return in C too */
-            return 2;
+            return 2; /* logic.aero:29 */
         } else {
             /* cppcheck-suppress misra-c2012-15.5 ; DEV-C002 a RETURN before the end of a PROC is an early return in C too */
-            return 0;
+            return 0; /* logic.aero:31 */
         }
     }
 }
@@ -56,94 +56,94 @@ int32_t logic_Flow_classify(logic_Flow_t *self, float64_t v)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 float64_t logic_Flow_read_then_bump(logic_Flow_t *self)
 {
-    const float64_t t1 = logic_Flow_bump(self);
-    return self->total + t1;
+    const float64_t t1 = logic_Flow_bump(self); /* logic.aero:36 */
+    return self->total + t1; /* logic.aero:36 */
 }
 
 /* PROC bump_then_read() -> F64 */
 float64_t logic_Flow_bump_then_read(logic_Flow_t *self)
 {
-    const float64_t t1 = logic_Flow_bump(self);
-    return t1 + self->total;
+    const float64_t t1 = logic_Flow_bump(self); /* logic.aero:40 */
+    return t1 + self->total; /* logic.aero:40 */
 }
 
 /* PROC count_down(n: I32) -> I32 */
 int32_t logic_Flow_count_down(logic_Flow_t *self, int32_t n)
 {
-    int32_t k = n;
-    int32_t steps = 0;
-    for (;;) {
-        bool t4 = k > 0;
-        if (t4) {
-            t4 = logic_Flow_positive_call(self, (float64_t)k);
+    int32_t k = n; /* logic.aero:44 */
+    int32_t steps = 0; /* logic.aero:45 */
+    for (;;) { /* logic.aero:46 */
+        bool t4 = k > 0; /* logic.aero:46 */
+        if (t4) { /* logic.aero:46 */
+            t4 = logic_Flow_positive_call(self, (float64_t)k); /* logic.aero:46 */
         }
-        if (!t4) {
-            break;
+        if (!t4) { /* logic.aero:46 */
+            break; /* logic.aero:46 */
         }
-        k = aero_sub_i32(k, 2);
-        steps = aero_add_i32(steps, 1);
+        k = aero_sub_i32(k, 2); /* logic.aero:47 */
+        steps = aero_add_i32(steps, 1); /* logic.aero:48 */
     }
-    return steps;
+    return steps; /* logic.aero:50 */
 }
 
 /* PROC either(a: BOOL, v: F64) -> BOOL */
 bool logic_Flow_either(logic_Flow_t *self, bool a, float64_t v)
 {
-    bool t2 = a;
-    if (!t2) {
-        t2 = logic_Flow_positive_call(self, v);
+    bool t2 = a; /* logic.aero:54 */
+    if (!t2) { /* logic.aero:54 */
+        t2 = logic_Flow_positive_call(self, v); /* logic.aero:54 */
     }
-    return t2;
+    return t2; /* logic.aero:54 */
 }
 
 /* PROC flag_test(a: BOOL) -> I32 */
 int32_t logic_Flow_flag_test(bool a)
 {
-    if (a == true) {
+    if (a == true) { /* logic.aero:58 */
         /* cppcheck-suppress misra-c2012-15.5 ; DEV-C002 a RETURN before the end of a PROC is an early return in C too */
-        return 1;
+        return 1; /* logic.aero:59 */
     }
-    if (!(a != false)) {
+    if (!(a != false)) { /* logic.aero:61 */
         /* cppcheck-suppress misra-c2012-15.5 ; DEV-C002 a RETURN before the end of a PROC is an early return in C too */
-        return 2;
+        return 2; /* logic.aero:62 */
     }
-    return 3;
+    return 3; /* logic.aero:64 */
 }
 
 /* PROC same_side(a: F64, b: F64) -> BOOL */
 bool logic_Flow_same_side(float64_t a, float64_t b)
 {
-    const bool t1 = a > 0x0p+0;
-    const bool t2 = b > 0x0p+0;
-    return t1 == t2;
+    const bool t1 = a > 0x0p+0; /* logic.aero:68 */
+    const bool t2 = b > 0x0p+0; /* logic.aero:68 */
+    return t1 == t2; /* logic.aero:68 */
 }
 
 /* PROC flag_differs(a: F64, flag: BOOL) -> BOOL */
 bool logic_Flow_flag_differs(float64_t a, bool flag)
 {
-    const bool t1 = a < 0x1p+0;
-    return t1 != flag;
+    const bool t1 = a < 0x1p+0; /* logic.aero:72 */
+    return t1 != flag; /* logic.aero:72 */
 }
 
 /* PROC square_branch(v: F64) -> I32 */
 int32_t logic_Flow_square_branch(logic_Flow_t *self, float64_t v)
 {
-    if (v > 0x1.9p+6) {
+    if (v > 0x1.9p+6) { /* logic.aero:77 */
         /* cppcheck-suppress misra-c2012-15.5 ; DEV-C002 a RETURN before the end of a PROC is an early return in C too */
-        return 0;
+        return 0; /* logic.aero:78 */
     } else {
-        const float64_t t2 = v - 0x1p+0;
-        if ((t2 * t2) < 0x1p+0) {
+        const float64_t t2 = v - 0x1p+0; /* logic.aero:79 */
+        if ((t2 * t2) < 0x1p+0) { /* logic.aero:79 */
             /* cppcheck-suppress misra-c2012-15.5 ; DEV-C002 a RETURN before the end of a PROC is an early return in C too */
-            return 1;
+            return 1; /* logic.aero:80 */
         } else {
-            const float64_t t5 = logic_Flow_bump(self);
-            if ((self->total + t5) > 0x1.9p+3) {
+            const float64_t t5 = logic_Flow_bump(self); /* logic.aero:81 */
+            if ((self->total + t5) > 0x1.9p+3) { /* logic.aero:81 */
                 /* cppcheck-suppress misra-c2012-15.5 ; DEV-C002 a RETURN before the end of a PROC is an early return in C too */
-                return 2;
+                return 2; /* logic.aero:82 */
             } else {
                 /* cppcheck-suppress misra-c2012-15.5 ; DEV-C002 a RETURN before the end of a PROC is an early return in C too */
-                return 3;
+                return 3; /* logic.aero:84 */
             }
         }
     }
@@ -152,64 +152,64 @@ int32_t logic_Flow_square_branch(logic_Flow_t *self, float64_t v)
 /* PROC square_while(n: I32) -> I32 */
 int32_t logic_Flow_square_while(int32_t n)
 {
-    int32_t k = n;
-    int32_t steps = 0;
-    for (;;) {
-        const int32_t t1 = aero_sub_i32(k, 1);
-        if (!(aero_mul_i32(t1, t1) > 0)) {
-            break;
+    int32_t k = n; /* logic.aero:89 */
+    int32_t steps = 0; /* logic.aero:90 */
+    for (;;) { /* logic.aero:91 */
+        const int32_t t1 = aero_sub_i32(k, 1); /* logic.aero:91 */
+        if (!(aero_mul_i32(t1, t1) > 0)) { /* logic.aero:91 */
+            break; /* logic.aero:91 */
         }
-        k = aero_sub_i32(k, 1);
-        steps = aero_add_i32(steps, 1);
+        k = aero_sub_i32(k, 1); /* logic.aero:92 */
+        steps = aero_add_i32(steps, 1); /* logic.aero:93 */
     }
-    return steps;
+    return steps; /* logic.aero:95 */
 }
 
 /* PROC bump_until(limit: F64) -> I32 */
 int32_t logic_Flow_bump_until(logic_Flow_t *self, float64_t limit)
 {
-    int32_t rounds = 0;
-    for (;;) {
-        const float64_t t1 = logic_Flow_bump(self);
-        if (!((self->total + t1) < limit)) {
-            break;
+    int32_t rounds = 0; /* logic.aero:99 */
+    for (;;) { /* logic.aero:100 */
+        const float64_t t1 = logic_Flow_bump(self); /* logic.aero:100 */
+        if (!((self->total + t1) < limit)) { /* logic.aero:100 */
+            break; /* logic.aero:100 */
         }
-        rounds = aero_add_i32(rounds, 1);
+        rounds = aero_add_i32(rounds, 1); /* logic.aero:101 */
     }
-    return rounds;
+    return rounds; /* logic.aero:103 */
 }
 
 /* PROC guarded(a: BOOL, v: F64) -> BOOL */
 bool logic_Flow_guarded(bool a, float64_t v)
 {
-    bool t4 = a;
-    if (t4) {
-        const float64_t t1 = v + 0x1p+0;
-        t4 = (t1 * t1) > 0x1p+2;
+    bool t4 = a; /* logic.aero:107 */
+    if (t4) { /* logic.aero:107 */
+        const float64_t t1 = v + 0x1p+0; /* logic.aero:107 */
+        t4 = (t1 * t1) > 0x1p+2; /* logic.aero:107 */
     }
-    return t4;
+    return t4; /* logic.aero:107 */
 }
 
 /* PROC discard_then_branch(v: F64) -> I32 */
 int32_t logic_Flow_discard_then_branch(logic_Flow_t *self, float64_t v)
 {
-    (void)logic_Flow_bump(self);
-    if (v > 0x0p+0) {
-        (void)logic_Flow_bump(self);
+    (void)logic_Flow_bump(self); /* logic.aero:111 */
+    if (v > 0x0p+0) { /* logic.aero:112 */
+        (void)logic_Flow_bump(self); /* logic.aero:113 */
     }
-    for (int32_t k = 0; k < 2; k++) {
-        (void)logic_Flow_positive_call(self, v);
+    for (int32_t k = 0; k < 2; k++) { /* logic.aero:115 */
+        (void)logic_Flow_positive_call(self, v); /* logic.aero:116 */
     }
-    (void)logic_Flow_bump(self);
-    return self->calls;
+    (void)logic_Flow_bump(self); /* logic.aero:118 */
+    return self->calls; /* logic.aero:119 */
 }
 
 /* LOOP run PERIOD 1 s */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void logic_Flow_step_run(logic_Flow_t *self)
 {
-    self->result = logic_Flow_classify(self, self->x);
-    self->picked = logic_Flow_read_then_bump(self);
+    self->result = logic_Flow_classify(self, self->x); /* logic.aero:123 */
+    self->picked = logic_Flow_read_then_bump(self); /* logic.aero:124 */
 }
 
 /* one base tick: every loop due at this tick, in order of increasing period */

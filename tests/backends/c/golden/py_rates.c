@@ -22,25 +22,25 @@ void rates_Scheduler_init(rates_Scheduler_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void rates_Scheduler_step_fast(rates_Scheduler_t *self)
 {
-    self->fast_runs = aero_add_i32(self->fast_runs, 1);
-    self->order = 1;
-    self->clock = self->clock + 0x1.47ae147ae147bp-7;
+    self->fast_runs = aero_add_i32(self->fast_runs, 1); /* rates.aero:17 */
+    self->order = 1; /* rates.aero:18 */
+    self->clock = self->clock + 0x1.47ae147ae147bp-7; /* rates.aero:19 */
 }
 
 /* LOOP medium PERIOD 0.02 s, every 2 base ticks */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void rates_Scheduler_step_medium(rates_Scheduler_t *self)
 {
-    self->medium_runs = aero_add_i32(self->medium_runs, 1);
-    self->order = aero_add_i32(aero_mul_i32(self->order, 10), 2);
+    self->medium_runs = aero_add_i32(self->medium_runs, 1); /* rates.aero:23 */
+    self->order = aero_add_i32(aero_mul_i32(self->order, 10), 2); /* rates.aero:24 */
 }
 
 /* LOOP slow PERIOD 0.05 s, every 5 base ticks */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void rates_Scheduler_step_slow(rates_Scheduler_t *self)
 {
-    self->slow_runs = aero_add_i32(self->slow_runs, 1);
-    self->order = aero_add_i32(aero_mul_i32(self->order, 10), 3);
+    self->slow_runs = aero_add_i32(self->slow_runs, 1); /* rates.aero:12 */
+    self->order = aero_add_i32(aero_mul_i32(self->order, 10), 3); /* rates.aero:13 */
 }
 
 /* one base tick: every loop due at this tick, in order of increasing period */

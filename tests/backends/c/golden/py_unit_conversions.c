@@ -28,15 +28,15 @@ void unit_conversions_Converter_init(unit_conversions_Converter_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void unit_conversions_Converter_step_convert(unit_conversions_Converter_t *self)
 {
-    self->altitude_m = self->altitude * 0x1.381d7dbf487fdp-2;
-    self->airspeed_ms = self->airspeed * 0x1.07654320fedccp-1;
-    self->heading_rad = self->heading * 0x1.1df46a2529d39p-6;
-    self->shaft_rad_s = self->shaft * 0x1.acee9f37bebd6p-4;
-    self->kick_ns = self->kick * 0x1.1cafa9b6b9dd7p+2;
-    self->pressure_pa = self->pressure * 0x1.aeec1ddf70f99p+12;
-    self->pressure_kpa = self->pressure * 0x1.b943b41800ff8p+2;
-    self->altitude32_m = self->altitude32 * 0x1.381d7ep-2f;
-    self->same_unit = self->altitude;
+    self->altitude_m = self->altitude * 0x1.381d7dbf487fdp-2; /* unit_conversions.aero:25 */
+    self->airspeed_ms = self->airspeed * 0x1.07654320fedccp-1; /* unit_conversions.aero:26 */
+    self->heading_rad = self->heading * 0x1.1df46a2529d39p-6; /* unit_conversions.aero:27 */
+    self->shaft_rad_s = self->shaft * 0x1.acee9f37bebd6p-4; /* unit_conversions.aero:28 */
+    self->kick_ns = self->kick * 0x1.1cafa9b6b9dd7p+2; /* unit_conversions.aero:29 */
+    self->pressure_pa = self->pressure * 0x1.aeec1ddf70f99p+12; /* unit_conversions.aero:30 */
+    self->pressure_kpa = self->pressure * 0x1.b943b41800ff8p+2; /* unit_conversions.aero:31 */
+    self->altitude32_m = self->altitude32 * 0x1.381d7ep-2f; /* unit_conversions.aero:32 */
+    self->same_unit = self->altitude; /* unit_conversions.aero:33 */
 }
 
 /* one base tick: every loop due at this tick, in order of increasing period */

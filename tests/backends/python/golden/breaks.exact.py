@@ -223,34 +223,34 @@ class Search:
     def above(self, k: int, h: float) -> bool:
         """PROC above(k: I32, h: F32@m) -> BOOL"""
         h = f32(h)  # as C receives them: binary32
-        self.inner_runs = wrap_i32(self.inner_runs + 1)
-        return self.table.get(k % 8, line=15) > h
+        self.inner_runs = wrap_i32(self.inner_runs + 1)  # breaks.aero:14
+        return self.table.get(k % 8, line=15) > h  # breaks.aero:15
 
     def step_fill(self) -> None:
         """LOOP fill, PERIOD 0.01 s (every base tick)."""
-        for i in range(8):
-            self.table.items[i] = f32(f32(i) * 0.5)
-        self.first_square = -1
-        for i in range(20):
-            if i * i > self._limit:
-                self.first_square = i
-                break
-        self.spins = 0
-        self.inner_runs = 0
-        while self.spins < 1000:
-            self.spins = wrap_i32(self.spins + 1)
-            for j in range(5):
-                if j >= self.spins:
-                    break
-                self.inner_runs = wrap_i32(self.inner_runs + 1)
-            if self.spins >= self._limit:
-                break
-        k = 0
-        self.depth = 0.0
-        while not self.above(k, self.level):
-            self.depth = f32(self.depth + 0.5)
-            k = wrap_i32(k + 1)
-            if k >= 8:
-                break
+        for i in range(8):  # breaks.aero:19
+            self.table.items[i] = f32(f32(i) * 0.5)  # breaks.aero:20
+        self.first_square = -1  # breaks.aero:23
+        for i in range(20):  # breaks.aero:24
+            if i * i > self._limit:  # breaks.aero:25
+                self.first_square = i  # breaks.aero:26
+                break  # breaks.aero:27
+        self.spins = 0  # breaks.aero:31
+        self.inner_runs = 0  # breaks.aero:32
+        while self.spins < 1000:  # breaks.aero:33
+            self.spins = wrap_i32(self.spins + 1)  # breaks.aero:34
+            for j in range(5):  # breaks.aero:35
+                if j >= self.spins:  # breaks.aero:36
+                    break  # breaks.aero:37
+                self.inner_runs = wrap_i32(self.inner_runs + 1)  # breaks.aero:39
+            if self.spins >= self._limit:  # breaks.aero:41
+                break  # breaks.aero:42
+        k = 0  # breaks.aero:46
+        self.depth = 0.0  # breaks.aero:47
+        while not self.above(k, self.level):  # breaks.aero:48
+            self.depth = f32(self.depth + 0.5)  # breaks.aero:49
+            k = wrap_i32(k + 1)  # breaks.aero:50
+            if k >= 8:  # breaks.aero:51
+                break  # breaks.aero:52
 
     step = step_fill  # one rate group: a step is one run of the loop

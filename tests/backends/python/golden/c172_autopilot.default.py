@@ -1038,34 +1038,34 @@ class Autopilot:
 
     def heading_error(self, target: float, actual: float) -> float:
         """PROC heading_error(target: F32, actual: F32) -> F32"""
-        e = target - actual
-        if e > PI:
-            return e - 2.0 * PI
-        elif e < -PI:
-            return e + 2.0 * PI
-        return e
+        e = target - actual  # c172_autopilot.aero:68
+        if e > PI:  # c172_autopilot.aero:69
+            return e - 2.0 * PI  # c172_autopilot.aero:70
+        elif e < -PI:  # c172_autopilot.aero:69
+            return e + 2.0 * PI  # c172_autopilot.aero:72
+        return e  # c172_autopilot.aero:74
 
     def step_control(self) -> None:
         """LOOP control, PERIOD 0.02 s (every base tick)."""
-        dt = 0.02
-        self.sensor_fault = not (isfinite(self.altitude) and isfinite(self.climb_rate) and isfinite(self.pitch) and isfinite(self.pitch_rate) and isfinite(self.roll) and isfinite(self.roll_rate) and isfinite(self.heading) and isfinite(self.airspeed) and isfinite(self.altitude_cmd) and isfinite(self.heading_cmd) and isfinite(self.airspeed_cmd))
-        if not self.sensor_fault:
-            alt_error = self.altitude_cmd - self.altitude
-            if abs(alt_error) < self.ALT_CAPTURE:
-                self.alt_integral = min(max(self.alt_integral + alt_error * dt, -2000.0), 2000.0)
-            self.pitch_cmd = min(max(self.K_ALT * alt_error + self.K_ALT_I * self.alt_integral - self.K_CLIMB * self.climb_rate, self.PITCH_MIN * 0.017453292519943295), self.PITCH_MAX * 0.017453292519943295)
-            pitch_error = self.pitch_cmd - self.pitch
-            self.pitch_integral = min(max(self.pitch_integral + pitch_error * dt, -1.0), 1.0)
-            self.elevator = min(max(self.K_Q * self.pitch_rate - self.K_PITCH * pitch_error - self.K_PITCH_I * self.pitch_integral, -1.0), 1.0)
-            psi_error = self.heading_error(self.heading_cmd * 0.017453292519943295, self.heading)
-            if abs(psi_error) < self.HEADING_CAPTURE * 0.017453292519943295:
-                self.heading_integral = min(max(self.heading_integral + psi_error * dt, -0.2), 0.2)
-            self.bank_cmd = min(max(self.K_HEADING * psi_error + self.K_HEADING_I * self.heading_integral, -(self.BANK_MAX * 0.017453292519943295)), self.BANK_MAX * 0.017453292519943295)
-            roll_error = self.bank_cmd - self.roll
-            self.roll_integral = min(max(self.roll_integral + roll_error * dt, -0.5), 0.5)
-            self.aileron = min(max(self.K_ROLL * roll_error + self.K_ROLL_I * self.roll_integral - self.K_P * self.roll_rate, -1.0), 1.0)
-            speed_error = self.airspeed_cmd - self.airspeed
-            self.speed_integral = min(max(self.speed_integral + speed_error * dt, -50.0), 50.0)
-            self.throttle = min(max(self.THROTTLE_TRIM + self.K_SPEED * speed_error + self.K_SPEED_I * self.speed_integral, 0.0), 1.0)
+        dt = 0.02  # c172_autopilot.aero:78
+        self.sensor_fault = not (isfinite(self.altitude) and isfinite(self.climb_rate) and isfinite(self.pitch) and isfinite(self.pitch_rate) and isfinite(self.roll) and isfinite(self.roll_rate) and isfinite(self.heading) and isfinite(self.airspeed) and isfinite(self.altitude_cmd) and isfinite(self.heading_cmd) and isfinite(self.airspeed_cmd))  # c172_autopilot.aero:79
+        if not self.sensor_fault:  # c172_autopilot.aero:80
+            alt_error = self.altitude_cmd - self.altitude  # c172_autopilot.aero:82
+            if abs(alt_error) < self.ALT_CAPTURE:  # c172_autopilot.aero:83
+                self.alt_integral = min(max(self.alt_integral + alt_error * dt, -2000.0), 2000.0)  # c172_autopilot.aero:84
+            self.pitch_cmd = min(max(self.K_ALT * alt_error + self.K_ALT_I * self.alt_integral - self.K_CLIMB * self.climb_rate, self.PITCH_MIN * 0.017453292519943295), self.PITCH_MAX * 0.017453292519943295)  # c172_autopilot.aero:86
+            pitch_error = self.pitch_cmd - self.pitch  # c172_autopilot.aero:88
+            self.pitch_integral = min(max(self.pitch_integral + pitch_error * dt, -1.0), 1.0)  # c172_autopilot.aero:89
+            self.elevator = min(max(self.K_Q * self.pitch_rate - self.K_PITCH * pitch_error - self.K_PITCH_I * self.pitch_integral, -1.0), 1.0)  # c172_autopilot.aero:90
+            psi_error = self.heading_error(self.heading_cmd * 0.017453292519943295, self.heading)  # c172_autopilot.aero:92
+            if abs(psi_error) < self.HEADING_CAPTURE * 0.017453292519943295:  # c172_autopilot.aero:93
+                self.heading_integral = min(max(self.heading_integral + psi_error * dt, -0.2), 0.2)  # c172_autopilot.aero:94
+            self.bank_cmd = min(max(self.K_HEADING * psi_error + self.K_HEADING_I * self.heading_integral, -(self.BANK_MAX * 0.017453292519943295)), self.BANK_MAX * 0.017453292519943295)  # c172_autopilot.aero:96
+            roll_error = self.bank_cmd - self.roll  # c172_autopilot.aero:98
+            self.roll_integral = min(max(self.roll_integral + roll_error * dt, -0.5), 0.5)  # c172_autopilot.aero:99
+            self.aileron = min(max(self.K_ROLL * roll_error + self.K_ROLL_I * self.roll_integral - self.K_P * self.roll_rate, -1.0), 1.0)  # c172_autopilot.aero:100
+            speed_error = self.airspeed_cmd - self.airspeed  # c172_autopilot.aero:102
+            self.speed_integral = min(max(self.speed_integral + speed_error * dt, -50.0), 50.0)  # c172_autopilot.aero:103
+            self.throttle = min(max(self.THROTTLE_TRIM + self.K_SPEED * speed_error + self.K_SPEED_I * self.speed_integral, 0.0), 1.0)  # c172_autopilot.aero:104
 
     step = step_control  # one rate group: a step is one run of the loop

@@ -312,19 +312,19 @@ class AirData:
 
     def mean(self, a: float, b: float) -> float:
         """PROC mean<u>(a: F64@u, b: F64@u) -> F64@u"""
-        return (a + b) / 2.0
+        return (a + b) / 2.0  # conversions.aero:22
 
     def step_sample(self) -> None:
         """LOOP sample, PERIOD 0.02 s (every base tick)."""
-        self.airspeed = self.airspeed_kt * 0.5144444444444445
-        self.altitude = self.altitude_ft * 0.3048
-        self.impulse_si = self.impulse * 4.4482216152605
-        self.prop_omega = self.prop_speed * 0.10471975511965978
-        self.history.items[self.next_] = self.airspeed
-        self.next_ = (self.next_ + 1) % N_SAMPLES
-        total = 0.0
-        for i in range(N_SAMPLES):
-            total = total + self.history.items[i]
-        self.mean_airspeed = self.mean(float_div(total, float(N_SAMPLES)), self.airspeed)
+        self.airspeed = self.airspeed_kt * 0.5144444444444445  # conversions.aero:26
+        self.altitude = self.altitude_ft * 0.3048  # conversions.aero:27
+        self.impulse_si = self.impulse * 4.4482216152605  # conversions.aero:28
+        self.prop_omega = self.prop_speed * 0.10471975511965978  # conversions.aero:29
+        self.history.items[self.next_] = self.airspeed  # conversions.aero:30
+        self.next_ = (self.next_ + 1) % N_SAMPLES  # conversions.aero:31
+        total = 0.0  # conversions.aero:32
+        for i in range(N_SAMPLES):  # conversions.aero:33
+            total = total + self.history.items[i]  # conversions.aero:34
+        self.mean_airspeed = self.mean(float_div(total, float(N_SAMPLES)), self.airspeed)  # conversions.aero:36
 
     step = step_sample  # one rate group: a step is one run of the loop

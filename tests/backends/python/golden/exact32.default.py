@@ -491,18 +491,18 @@ class Filter:
 
     def step_run(self) -> None:
         """LOOP run, PERIOD 0.01 s (every base tick)."""
-        self.total = self.x + self.y * TENTH
-        self.product = self.x * self.y - self.GAIN * self.x * self.x
-        self.ratio = float_div(self.x, self.y)
-        self.feet = self.x * 3.2808398950131235
-        self.narrowed = self.wide + self.x
-        self.counted = float(self._n) * 0.1
-        self.root = sqrt(self.x * self.x + self.y * self.y)
-        self.waves = sin(self.x / 1.0) + cos(self.y / 1.0)
-        self.angle = atan2(self.y, self.x)
-        self.growth = exp(self.ratio * 0.01) + log(abs(self.ratio) + 1.0)
-        self.distance = hypot(self.x, self.y)
-        self.smooth = self.smooth + self.GAIN * (self.x - self.smooth)
-        self.widened = self.smooth * 0.1
+        self.total = self.x + self.y * TENTH  # exact32.aero:28
+        self.product = self.x * self.y - self.GAIN * self.x * self.x  # exact32.aero:29
+        self.ratio = float_div(self.x, self.y)  # exact32.aero:30
+        self.feet = self.x * 3.2808398950131235  # exact32.aero:31
+        self.narrowed = self.wide + self.x  # exact32.aero:32
+        self.counted = float(self._n) * 0.1  # exact32.aero:33
+        self.root = sqrt(self.x * self.x + self.y * self.y)  # exact32.aero:34
+        self.waves = sin(self.x / 1.0) + cos(self.y / 1.0)  # exact32.aero:35
+        self.angle = atan2(self.y, self.x)  # exact32.aero:36
+        self.growth = exp(self.ratio * 0.01) + log(abs(self.ratio) + 1.0)  # exact32.aero:37
+        self.distance = hypot(self.x, self.y)  # exact32.aero:38
+        self.smooth = self.smooth + self.GAIN * (self.x - self.smooth)  # exact32.aero:39
+        self.widened = self.smooth * 0.1  # exact32.aero:40
 
     step = step_run  # one rate group: a step is one run of the loop

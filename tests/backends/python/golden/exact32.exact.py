@@ -491,18 +491,18 @@ class Filter:
 
     def step_run(self) -> None:
         """LOOP run, PERIOD 0.01 s (every base tick)."""
-        self.total = f32(self.x + f32(self.y * TENTH))
-        self.product = f32(f32(self.x * self.y) - f32(f32(self.GAIN * self.x) * self.x))
-        self.ratio = f32(float_div(self.x, self.y))
-        self.feet = f32(self.x * 3.2808399200439453)
-        self.narrowed = f32(f32(self.wide) + self.x)
-        self.counted = f32(f32(self._n) * 0.10000000149011612)
-        self.root = f32(sqrt(f32(f32(self.x * self.x) + f32(self.y * self.y))))
-        self.waves = f32(sinf(f32(self.x / 1.0)) + cosf(f32(self.y / 1.0)))
-        self.angle = atan2f(self.y, self.x)
-        self.growth = f32(expf(f32(self.ratio * 0.009999999776482582)) + logf(f32(abs(self.ratio) + 1.0)))
-        self.distance = hypotf(self.x, self.y)
-        self.smooth = f32(self.smooth + f32(self.GAIN * f32(self.x - self.smooth)))
-        self.widened = self.smooth * 0.1
+        self.total = f32(self.x + f32(self.y * TENTH))  # exact32.aero:28
+        self.product = f32(f32(self.x * self.y) - f32(f32(self.GAIN * self.x) * self.x))  # exact32.aero:29
+        self.ratio = f32(float_div(self.x, self.y))  # exact32.aero:30
+        self.feet = f32(self.x * 3.2808399200439453)  # exact32.aero:31
+        self.narrowed = f32(f32(self.wide) + self.x)  # exact32.aero:32
+        self.counted = f32(f32(self._n) * 0.10000000149011612)  # exact32.aero:33
+        self.root = f32(sqrt(f32(f32(self.x * self.x) + f32(self.y * self.y))))  # exact32.aero:34
+        self.waves = f32(sinf(f32(self.x / 1.0)) + cosf(f32(self.y / 1.0)))  # exact32.aero:35
+        self.angle = atan2f(self.y, self.x)  # exact32.aero:36
+        self.growth = f32(expf(f32(self.ratio * 0.009999999776482582)) + logf(f32(abs(self.ratio) + 1.0)))  # exact32.aero:37
+        self.distance = hypotf(self.x, self.y)  # exact32.aero:38
+        self.smooth = f32(self.smooth + f32(self.GAIN * f32(self.x - self.smooth)))  # exact32.aero:39
+        self.widened = self.smooth * 0.1  # exact32.aero:40
 
     step = step_run  # one rate group: a step is one run of the loop

@@ -52,96 +52,96 @@ class Math:
 
     def sin32(self, x: float) -> float:
         """PROC sin32(x: F32) -> F32"""
-        return sin(x)
+        return sin(x)  # functions.aero:7
 
     def cos32(self, x: float) -> float:
         """PROC cos32(x: F32) -> F32"""
-        return cos(x)
+        return cos(x)  # functions.aero:10
 
     def atan2_32(self, y: float, x: float) -> float:
         """PROC atan2_32(y: F32, x: F32) -> F32"""
-        return atan2(y, x)
+        return atan2(y, x)  # functions.aero:13
 
     def exp32(self, x: float) -> float:
         """PROC exp32(x: F32) -> F32"""
-        return exp(x)
+        return exp(x)  # functions.aero:16
 
     def hypot32(self, a: float, b: float) -> float:
         """PROC hypot32(a: F32, b: F32) -> F32"""
-        return hypot(a, b)
+        return hypot(a, b)  # functions.aero:19
 
     def sqrt32(self, x: float) -> float:
         """PROC sqrt32(x: F32) -> F32"""
-        return sqrt(x)
+        return sqrt(x)  # functions.aero:22
 
     def sin64(self, x: float) -> float:
         """PROC sin64(x: F64) -> F64"""
-        return sin(x)
+        return sin(x)  # functions.aero:25
 
     def tan64(self, x: float) -> float:
         """PROC tan64(x: F64) -> F64"""
-        return tan(x)
+        return tan(x)  # functions.aero:28
 
     def asin64(self, x: float) -> float:
         """PROC asin64(x: F64) -> F64"""
-        return asin(x)
+        return asin(x)  # functions.aero:31
 
     def acos64(self, x: float) -> float:
         """PROC acos64(x: F64) -> F64"""
-        return acos(x)
+        return acos(x)  # functions.aero:34
 
     def atan64(self, x: float) -> float:
         """PROC atan64(x: F64) -> F64"""
-        return atan(x)
+        return atan(x)  # functions.aero:37
 
     def exp64(self, x: float) -> float:
         """PROC exp64(x: F64) -> F64"""
-        return exp(x)
+        return exp(x)  # functions.aero:40
 
     def log64(self, x: float) -> float:
         """PROC log64(x: F64) -> F64"""
-        return log(x)
+        return log(x)  # functions.aero:43
 
     def sqrt64(self, x: float) -> float:
         """PROC sqrt64(x: F64) -> F64"""
-        return sqrt(x)
+        return sqrt(x)  # functions.aero:46
 
     def floor64(self, x: float) -> float:
         """PROC floor64(x: F64) -> F64"""
-        return floor(x)
+        return floor(x)  # functions.aero:49
 
     def abs64(self, x: float) -> float:
         """PROC abs64(x: F64) -> F64"""
-        return abs(x)
+        return abs(x)  # functions.aero:52
 
     def smaller(self, a: float, b: float) -> float:
         """PROC smaller(a: F64, b: F64) -> F64"""
-        return min(a, b)
+        return min(a, b)  # functions.aero:55
 
     def larger(self, a: float, b: float) -> float:
         """PROC larger(a: F64, b: F64) -> F64"""
-        return max(a, b)
+        return max(a, b)  # functions.aero:58
 
     def limit(self, x: float, lo: float, hi: float) -> float:
         """PROC limit(x: F64, lo: F64, hi: F64) -> F64"""
-        return min(max(x, lo), hi)
+        return min(max(x, lo), hi)  # functions.aero:61
 
     def nan_check(self, x: float) -> bool:
         """PROC nan_check(x: F64) -> BOOL"""
-        return isnan(x)
+        return isnan(x)  # functions.aero:64
 
     def finite_check(self, x: float) -> bool:
         """PROC finite_check(x: F64) -> BOOL"""
-        return isfinite(x)
+        return isfinite(x)  # functions.aero:67
 
     def cube_root(self, x: float) -> float:
         """PROC cube_root(x: F64) -> F64"""
-        return exp(log(x) * 0.3333333333333333)
+        return exp(log(x) * 0.3333333333333333)  # functions.aero:70
 
     def norm_squared(self, a: float, b: float) -> float:
         """PROC norm_squared(a: F64, b: F64) -> F64"""
-        _t1 = a + b
-        return _t1 * _t1
+        _t1 = a + b  # functions.aero:73
+        return _t1 * _t1  # functions.aero:73
 
     def step(self) -> None:
         """No LOOP: a step does nothing."""

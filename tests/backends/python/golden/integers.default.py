@@ -43,79 +43,79 @@ class Arith:
 
     def floor_div(self, a: int, b: int) -> int:
         """PROC floor_div(a: I32, b: I32) -> I32"""
-        return floor_div_i32(a, b)
+        return floor_div_i32(a, b)  # integers.aero:7
 
     def floor_mod(self, a: int, b: int) -> int:
         """PROC floor_mod(a: I32, b: I32) -> I32"""
-        return floor_mod_i32(a, b)
+        return floor_mod_i32(a, b)  # integers.aero:10
 
     def mod_by_3(self, a: int) -> int:
         """PROC mod_by_3(a: I32) -> I32"""
-        return a % 3
+        return a % 3  # integers.aero:13
 
     def div_by_minus_1(self, a: int) -> int:
         """PROC div_by_minus_1(a: I32) -> I32"""
-        return floor_div_i32(a, -1)
+        return floor_div_i32(a, -1)  # integers.aero:16
 
     def add(self, a: int, b: int) -> int:
         """PROC add(a: I32, b: I32) -> I32"""
-        return wrap_i32(a + b)
+        return wrap_i32(a + b)  # integers.aero:19
 
     def sub(self, a: int, b: int) -> int:
         """PROC sub(a: I32, b: I32) -> I32"""
-        return wrap_i32(a - b)
+        return wrap_i32(a - b)  # integers.aero:22
 
     def mul(self, a: int, b: int) -> int:
         """PROC mul(a: I32, b: I32) -> I32"""
-        return wrap_i32(a * b)
+        return wrap_i32(a * b)  # integers.aero:25
 
     def negate(self, a: int) -> int:
         """PROC negate(a: I32) -> I32"""
-        return wrap_i32(-a)
+        return wrap_i32(-a)  # integers.aero:28
 
     def magnitude(self, a: int) -> int:
         """PROC magnitude(a: I32) -> I32"""
-        return wrap_i32(abs(a))
+        return wrap_i32(abs(a))  # integers.aero:31
 
     def to_i32(self, x: float) -> int:
         """PROC to_i32(x: F64) -> I32"""
-        return i32_from_float(x)
+        return i32_from_float(x)  # integers.aero:34
 
     def to_i32_f32(self, x: float) -> int:
         """PROC to_i32_f32(x: F32) -> I32"""
-        return i32_from_float(x)
+        return i32_from_float(x)  # integers.aero:37
 
     def divide(self, x: float, y: float) -> float:
         """PROC divide(x: F64, y: F64) -> F64"""
-        return float_div(x, y)
+        return float_div(x, y)  # integers.aero:40
 
     def half(self, x: float) -> float:
         """PROC half(x: F64) -> F64"""
-        return x / 2.0
+        return x / 2.0  # integers.aero:43
 
     def divide32(self, x: float, y: float) -> float:
         """PROC divide32(x: F32, y: F32) -> F32"""
-        return float_div(x, y)
+        return float_div(x, y)  # integers.aero:46
 
     def to_float(self, i: int) -> float:
         """PROC to_float(i: I32) -> F64"""
-        return float(i)
+        return float(i)  # integers.aero:49
 
     def next_of(self, n: int) -> int:
         """PROC next_of(n: I32) -> I32"""
-        return wrap_i32(n + 1)
+        return wrap_i32(n + 1)  # integers.aero:53
 
     def small(self) -> int:
         """PROC small() -> I32"""
-        n = 3
-        return n + 1
+        n = 3  # integers.aero:56
+        return n + 1  # integers.aero:57
 
     def counter_wraps(self, start: int, steps: int) -> int:
         """PROC counter_wraps(start: I32, steps: I32) -> I32"""
-        n = start
-        for k in range(steps):
-            n = wrap_i32(n + 1)
-        return n
+        n = start  # integers.aero:60
+        for k in range(steps):  # integers.aero:61
+            n = wrap_i32(n + 1)  # integers.aero:62
+        return n  # integers.aero:64
 
     def step(self) -> None:
         """No LOOP: a step does nothing."""

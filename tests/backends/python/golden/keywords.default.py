@@ -302,19 +302,19 @@ class lambda_:
 
     def def_(self, None_: float, _t3: float) -> float:
         """PROC def(None: F32, _t3: F32) -> F32"""
-        float_ = None_ * self.class_ + _t3
-        return float_
+        float_ = None_ * self.class_ + _t3  # keywords.aero:21
+        return float_  # keywords.aero:22
 
     def step_fast(self) -> None:
         """LOOP fast, PERIOD 0.01 s (every base tick)."""
-        self.return_ = self.def_(self.step_, f32_)
-        self.step_fast_ = wrap_i32(self.step_fast_ + wrap_i32_)
-        self._tick_ = wrap_i32(self._tick_ + self._print_)
+        self.return_ = self.def_(self.step_, f32_)  # keywords.aero:26
+        self.step_fast_ = wrap_i32(self.step_fast_ + wrap_i32_)  # keywords.aero:27
+        self._tick_ = wrap_i32(self._tick_ + self._print_)  # keywords.aero:28
 
     def step_slow(self) -> None:
         """LOOP slow, PERIOD 0.02 s (every 2 base ticks)."""
-        self.u__slots__ = wrap_i32(self.u__slots__ + 1)
-        self.l_ = wrap_i32(self.l_ + self._Pool_)
+        self.u__slots__ = wrap_i32(self.u__slots__ + 1)  # keywords.aero:32
+        self.l_ = wrap_i32(self.l_ + self._Pool_)  # keywords.aero:33
 
     def step(self) -> None:
         """One base tick (0.01 s): fast every tick, slow every 2nd tick."""
@@ -387,8 +387,8 @@ class Holder:
 
     def step_tick(self) -> None:
         """LOOP tick, PERIOD 0.01 s (every base tick)."""
-        self.lambda_.step_ = 2.0
-        self.seen = self.lambda_.return_ + self.lambda_.self_
+        self.lambda_.step_ = 2.0  # keywords.aero:41
+        self.seen = self.lambda_.return_ + self.lambda_.self_  # keywords.aero:42
 
     step = step_tick  # one rate group: a step is one run of the loop
 

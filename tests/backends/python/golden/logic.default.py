@@ -159,122 +159,122 @@ class Flow:
 
     def bump(self) -> float:
         """PROC bump() -> F64"""
-        self.calls = wrap_i32(self.calls + 1)
-        self.total = self.total + 1.0
-        return 10.0
+        self.calls = wrap_i32(self.calls + 1)  # logic.aero:13
+        self.total = self.total + 1.0  # logic.aero:14
+        return 10.0  # logic.aero:15
 
     def positive_call(self, v: float) -> bool:
         """PROC positive_call(v: F64) -> BOOL"""
-        self.calls = wrap_i32(self.calls + 1)
-        return v > 0.0
+        self.calls = wrap_i32(self.calls + 1)  # logic.aero:19
+        return v > 0.0  # logic.aero:20
 
     def classify(self, v: float) -> int:
         """PROC classify(v: F64) -> I32"""
-        if v < -1.0:
-            return -1
-        elif self.positive_call(v) and v > 1.0:
-            return 1
-        elif (v + 1.0) * (v + 1.0) < 0.5:
-            return 2
-        else:
-            return 0
+        if v < -1.0:  # logic.aero:24
+            return -1  # logic.aero:25
+        elif self.positive_call(v) and v > 1.0:  # logic.aero:24
+            return 1  # logic.aero:27
+        elif (v + 1.0) * (v + 1.0) < 0.5:  # logic.aero:24
+            return 2  # logic.aero:29
+        else:  # logic.aero:24
+            return 0  # logic.aero:31
 
     def read_then_bump(self) -> float:
         """PROC read_then_bump() -> F64"""
-        _t1 = self.bump()
-        return self.total + _t1
+        _t1 = self.bump()  # logic.aero:36
+        return self.total + _t1  # logic.aero:36
 
     def bump_then_read(self) -> float:
         """PROC bump_then_read() -> F64"""
-        return self.bump() + self.total
+        return self.bump() + self.total  # logic.aero:40
 
     def count_down(self, n: int) -> int:
         """PROC count_down(n: I32) -> I32"""
-        k = n
-        steps = 0
-        while k > 0 and self.positive_call(float(k)):
-            k = wrap_i32(k - 2)
-            steps = wrap_i32(steps + 1)
-        return steps
+        k = n  # logic.aero:44
+        steps = 0  # logic.aero:45
+        while k > 0 and self.positive_call(float(k)):  # logic.aero:46
+            k = wrap_i32(k - 2)  # logic.aero:47
+            steps = wrap_i32(steps + 1)  # logic.aero:48
+        return steps  # logic.aero:50
 
     def either(self, a: bool, v: float) -> bool:
         """PROC either(a: BOOL, v: F64) -> BOOL"""
-        return a or self.positive_call(v)
+        return a or self.positive_call(v)  # logic.aero:54
 
     def flag_test(self, a: bool) -> int:
         """PROC flag_test(a: BOOL) -> I32"""
-        if a:
-            return 1
-        if not a:
-            return 2
-        return 3
+        if a:  # logic.aero:58
+            return 1  # logic.aero:59
+        if not a:  # logic.aero:61
+            return 2  # logic.aero:62
+        return 3  # logic.aero:64
 
     def same_side(self, a: float, b: float) -> bool:
         """PROC same_side(a: F64, b: F64) -> BOOL"""
-        return (a > 0.0) == (b > 0.0)
+        return (a > 0.0) == (b > 0.0)  # logic.aero:68
 
     def flag_differs(self, a: float, flag: bool) -> bool:
         """PROC flag_differs(a: F64, flag: BOOL) -> BOOL"""
-        return (a < 1.0) != flag
+        return (a < 1.0) != flag  # logic.aero:72
 
     def square_branch(self, v: float) -> int:
         """PROC square_branch(v: F64) -> I32"""
-        if v > 100.0:
-            return 0
-        else:
+        if v > 100.0:  # logic.aero:77
+            return 0  # logic.aero:78
+        else:  # logic.aero:77
             _t2 = v - 1.0
             if _t2 * _t2 < 1.0:
-                return 1
+                return 1  # logic.aero:80
             else:
                 _t5 = self.bump()
                 if self.total + _t5 > 12.5:
-                    return 2
+                    return 2  # logic.aero:82
                 else:
-                    return 3
+                    return 3  # logic.aero:84
 
     def square_while(self, n: int) -> int:
         """PROC square_while(n: I32) -> I32"""
-        k = n
-        steps = 0
-        while True:
+        k = n  # logic.aero:89
+        steps = 0  # logic.aero:90
+        while True:  # logic.aero:91
             _t1 = wrap_i32(k - 1)
             if not (wrap_i32(_t1 * _t1) > 0):
                 break
-            k = wrap_i32(k - 1)
-            steps = wrap_i32(steps + 1)
-        return steps
+            k = wrap_i32(k - 1)  # logic.aero:92
+            steps = wrap_i32(steps + 1)  # logic.aero:93
+        return steps  # logic.aero:95
 
     def bump_until(self, limit: float) -> int:
         """PROC bump_until(limit: F64) -> I32"""
-        rounds = 0
-        while True:
+        rounds = 0  # logic.aero:99
+        while True:  # logic.aero:100
             _t1 = self.bump()
             if not (self.total + _t1 < limit):
                 break
-            rounds = wrap_i32(rounds + 1)
-        return rounds
+            rounds = wrap_i32(rounds + 1)  # logic.aero:101
+        return rounds  # logic.aero:103
 
     def guarded(self, a: bool, v: float) -> bool:
         """PROC guarded(a: BOOL, v: F64) -> BOOL"""
-        _t4 = a
-        if _t4:
+        _t4 = a  # logic.aero:107
+        if _t4:  # logic.aero:107
             _t1 = v + 1.0
             _t4 = _t1 * _t1 > 4.0
-        return _t4
+        return _t4  # logic.aero:107
 
     def discard_then_branch(self, v: float) -> int:
         """PROC discard_then_branch(v: F64) -> I32"""
         self.bump()
-        if v > 0.0:
+        if v > 0.0:  # logic.aero:112
             self.bump()
-        for k in range(2):
+        for k in range(2):  # logic.aero:115
             self.positive_call(v)
-        self.bump()
-        return self.calls
+        self.bump()  # logic.aero:119
+        return self.calls  # logic.aero:119
 
     def step_run(self) -> None:
         """LOOP run, PERIOD 1 s (every base tick)."""
-        self.result = self.classify(self.x)
-        self.picked = self.read_then_bump()
+        self.result = self.classify(self.x)  # logic.aero:123
+        self.picked = self.read_then_bump()  # logic.aero:124
 
     step = step_run  # one rate group: a step is one run of the loop

@@ -259,12 +259,12 @@ class SensorMonitor:
 
     def within(self, x: float, low: float, high: float) -> bool:
         """PROC within<u>(x: F32@u, low: F32@u, high: F32@u) -> BOOL"""
-        return isfinite(x) and x >= low and x <= high
+        return isfinite(x) and x >= low and x <= high  # morphing_wing.aero:50
 
     def check(self, cl: float, v: float, span: float, camber: float) -> bool:
         """PROC check(cl: F32, v: F32@m/s, span: F32@m, camber: F32) -> BOOL"""
-        self.last_valid = self.within(cl, self.CL_LOW, self.CL_HIGH) and self.within(v, self.V_LOW, self.V_HIGH) and self.within(span, self.SPAN_LOW, self.SPAN_HIGH) and self.within(camber, self.CAMBER_LOW, self.CAMBER_HIGH)
-        return self.last_valid
+        self.last_valid = self.within(cl, self.CL_LOW, self.CL_HIGH) and self.within(v, self.V_LOW, self.V_HIGH) and self.within(span, self.SPAN_LOW, self.SPAN_HIGH) and self.within(camber, self.CAMBER_LOW, self.CAMBER_HIGH)  # morphing_wing.aero:54
+        return self.last_valid  # morphing_wing.aero:55
 
     def step(self) -> None:
         """No LOOP: a step does nothing."""
@@ -363,20 +363,20 @@ class LowPass:
 
     def prime(self, u: float) -> None:
         """PROC prime(u: F32)"""
-        self.y = u
-        self.primed = True
+        self.y = u  # morphing_wing.aero:68
+        self.primed = True  # morphing_wing.aero:69
 
     def update(self, u: float, dt: float) -> float:
         """PROC update(u: F32, dt: F32@s) -> F32"""
-        if self.primed:
-            self.y = self.y + float_div(dt, self.TAU + dt) * (u - self.y)
-        else:
-            self.prime(u)
-        return self.y
+        if self.primed:  # morphing_wing.aero:73
+            self.y = self.y + float_div(dt, self.TAU + dt) * (u - self.y)  # morphing_wing.aero:74
+        else:  # morphing_wing.aero:73
+            self.prime(u)  # morphing_wing.aero:76
+        return self.y  # morphing_wing.aero:78
 
     def release(self) -> None:
         """PROC release()"""
-        self.primed = False
+        self.primed = False  # morphing_wing.aero:82
 
     def step(self) -> None:
         """No LOOP: a step does nothing."""
@@ -499,17 +499,17 @@ class SpanPI:
 
     def engage(self, span_now: float, error: float) -> None:
         """PROC engage(span_now: F32@m, error: F32)"""
-        self.integral = span_now - SPAN_TRIM - self.KP * error
+        self.integral = span_now - SPAN_TRIM - self.KP * error  # morphing_wing.aero:97
 
     def command(self, error: float, dt: float) -> float:
         """PROC command(error: F32, dt: F32@s) -> F32@m"""
-        proposed = SPAN_TRIM + self.KP * error + self.integral
-        pushing_out = proposed >= SPAN_MAX and error > 0.0
-        pushing_in = proposed <= SPAN_MIN and error < 0.0
-        self.saturated = pushing_out or pushing_in
-        if not self.saturated:
-            self.integral = self.integral + self.KI * error * dt
-        return min(max(SPAN_TRIM + self.KP * error + self.integral, SPAN_MIN), SPAN_MAX)
+        proposed = SPAN_TRIM + self.KP * error + self.integral  # morphing_wing.aero:101
+        pushing_out = proposed >= SPAN_MAX and error > 0.0  # morphing_wing.aero:102
+        pushing_in = proposed <= SPAN_MIN and error < 0.0  # morphing_wing.aero:103
+        self.saturated = pushing_out or pushing_in  # morphing_wing.aero:104
+        if not self.saturated:  # morphing_wing.aero:105
+            self.integral = self.integral + self.KI * error * dt  # morphing_wing.aero:106
+        return min(max(SPAN_TRIM + self.KP * error + self.integral, SPAN_MIN), SPAN_MAX)  # morphing_wing.aero:108
 
     def step(self) -> None:
         """No LOOP: a step does nothing."""
@@ -618,8 +618,8 @@ class CamberScheduler:
 
     def eta(self, speed_ratio: float) -> float:
         """PROC eta(speed_ratio: F32) -> F32"""
-        eta_star = self.ETA_BASE * (1.0 + float_div(self.ETA_GAIN, speed_ratio * speed_ratio + self.SPEED_OFFSET))
-        return min(max(eta_star, CAMBER_MIN), CAMBER_MAX)
+        eta_star = self.ETA_BASE * (1.0 + float_div(self.ETA_GAIN, speed_ratio * speed_ratio + self.SPEED_OFFSET))  # morphing_wing.aero:119
+        return min(max(eta_star, CAMBER_MIN), CAMBER_MAX)  # morphing_wing.aero:120
 
     def step(self) -> None:
         """No LOOP: a step does nothing."""
@@ -989,47 +989,47 @@ class MorphingWingController:
 
     def slew(self, current: float, target: float, max_step: float) -> float:
         """PROC slew<u>(current: F32@u, target: F32@u, max_step: F32@u) -> F32@u"""
-        return current + min(max(target - current, -max_step), max_step)
+        return current + min(max(target - current, -max_step), max_step)  # morphing_wing.aero:163
 
     def fly(self, dt: float) -> None:
         """PROC fly(dt: F32@s)"""
-        cl = self.cl_filter.update(self.cl_meas, dt)
-        speed_ratio = self.speed_filter.update(self.airspeed / V_REF, dt)
-        error = cl - CL_TARGET
-        if not self.engaged:
-            self.span_loop.engage(self.span_meas, error)
-            self.engaged = True
-        span_target = self.span_loop.command(error, dt)
-        camber_target = self.scheduler.eta(speed_ratio)
-        self.span_cmd = min(max(self.slew(self.span_cmd, span_target, self.SPAN_RATE_MAX * dt), SPAN_MIN), SPAN_MAX)
-        self.camber_cmd = min(max(self.slew(self.camber_cmd, camber_target, self.CAMBER_RATE_MAX * dt), CAMBER_MIN), CAMBER_MAX)
+        cl = self.cl_filter.update(self.cl_meas, dt)  # morphing_wing.aero:167
+        speed_ratio = self.speed_filter.update(self.airspeed / V_REF, dt)  # morphing_wing.aero:168
+        error = cl - CL_TARGET  # morphing_wing.aero:169
+        if not self.engaged:  # morphing_wing.aero:170
+            self.span_loop.engage(self.span_meas, error)  # morphing_wing.aero:171
+            self.engaged = True  # morphing_wing.aero:172
+        span_target = self.span_loop.command(error, dt)  # morphing_wing.aero:174
+        camber_target = self.scheduler.eta(speed_ratio)  # morphing_wing.aero:175
+        self.span_cmd = min(max(self.slew(self.span_cmd, span_target, self.SPAN_RATE_MAX * dt), SPAN_MIN), SPAN_MAX)  # morphing_wing.aero:176
+        self.camber_cmd = min(max(self.slew(self.camber_cmd, camber_target, self.CAMBER_RATE_MAX * dt), CAMBER_MIN), CAMBER_MAX)  # morphing_wing.aero:177
 
     def go_safe(self, dt: float) -> None:
         """PROC go_safe(dt: F32@s)"""
-        self.span_cmd = self.slew(self.span_cmd, SPAN_TRIM, self.SPAN_RATE_MAX * dt)
-        self.camber_cmd = self.slew(self.camber_cmd, CAMBER_TRIM, self.CAMBER_RATE_MAX * dt)
-        self.engaged = False
-        self.cl_filter.release()
-        self.speed_filter.release()
+        self.span_cmd = self.slew(self.span_cmd, SPAN_TRIM, self.SPAN_RATE_MAX * dt)  # morphing_wing.aero:183
+        self.camber_cmd = self.slew(self.camber_cmd, CAMBER_TRIM, self.CAMBER_RATE_MAX * dt)  # morphing_wing.aero:184
+        self.engaged = False  # morphing_wing.aero:185
+        self.cl_filter.release()  # morphing_wing.aero:186
+        self.speed_filter.release()  # morphing_wing.aero:187
 
     def step_control(self) -> None:
         """LOOP control, PERIOD 0.01 s (every base tick)."""
-        dt = 0.01
-        if self.monitor.check(self.cl_meas, self.airspeed, self.span_meas, self.camber_meas):
-            self.bad_ticks = 0
-            self.fault = False
-            self.fly(dt)
-            self.mode = MODE_NORMAL
-        elif self.mode == MODE_STARTUP:
-            self.fault = True
-        else:
-            self.bad_ticks = min(self.bad_ticks + 1, FAULT_LATCH_TICKS)
-            self.fault = True
-            if self.bad_ticks >= FAULT_LATCH_TICKS:
-                self.go_safe(dt)
-                self.mode = MODE_FAULT_SAFE
-            else:
-                self.mode = MODE_FAULT_HOLD
+        dt = 0.01  # morphing_wing.aero:191
+        if self.monitor.check(self.cl_meas, self.airspeed, self.span_meas, self.camber_meas):  # morphing_wing.aero:192
+            self.bad_ticks = 0  # morphing_wing.aero:193
+            self.fault = False  # morphing_wing.aero:194
+            self.fly(dt)  # morphing_wing.aero:195
+            self.mode = MODE_NORMAL  # morphing_wing.aero:196
+        elif self.mode == MODE_STARTUP:  # morphing_wing.aero:192
+            self.fault = True  # morphing_wing.aero:198
+        else:  # morphing_wing.aero:192
+            self.bad_ticks = min(self.bad_ticks + 1, FAULT_LATCH_TICKS)  # morphing_wing.aero:200
+            self.fault = True  # morphing_wing.aero:201
+            if self.bad_ticks >= FAULT_LATCH_TICKS:  # morphing_wing.aero:202
+                self.go_safe(dt)  # morphing_wing.aero:203
+                self.mode = MODE_FAULT_SAFE  # morphing_wing.aero:204
+            else:  # morphing_wing.aero:202
+                self.mode = MODE_FAULT_HOLD  # morphing_wing.aero:206
 
     step = step_control  # one rate group: a step is one run of the loop
 

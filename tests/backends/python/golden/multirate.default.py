@@ -270,13 +270,13 @@ class Attitude:
 
     def step_inner(self) -> None:
         """LOOP inner, PERIOD 0.01 s (every base tick)."""
-        self.torque = min(max(self.K_RATE * (self.rate_ref - self.rate), -self.TORQUE_MAX), self.TORQUE_MAX)
-        self.ticks = (self.ticks + 1) % 1000
+        self.torque = min(max(self.K_RATE * (self.rate_ref - self.rate), -self.TORQUE_MAX), self.TORQUE_MAX)  # multirate.aero:23
+        self.ticks = (self.ticks + 1) % 1000  # multirate.aero:24
 
     def step_outer(self) -> None:
         """LOOP outer, PERIOD 0.04 s (every 4 base ticks)."""
-        err = (self.angle_ref - self.angle) * 0.017453292519943295
-        self.rate_ref = self.K_ANGLE * err
+        err = (self.angle_ref - self.angle) * 0.017453292519943295  # multirate.aero:18
+        self.rate_ref = self.K_ANGLE * err  # multirate.aero:19
 
     def step(self) -> None:
         """One base tick (0.01 s): inner every tick, outer every 4th tick."""

@@ -279,13 +279,13 @@ class Attitude:
 
     def step_inner(self) -> None:
         """LOOP inner, PERIOD 0.01 s (every base tick)."""
-        self.torque = min(max(f32(self.K_RATE * f32(self.rate_ref - self.rate)), -self.TORQUE_MAX), self.TORQUE_MAX)
-        self.ticks = (self.ticks + 1) % 1000
+        self.torque = min(max(f32(self.K_RATE * f32(self.rate_ref - self.rate)), -self.TORQUE_MAX), self.TORQUE_MAX)  # multirate.aero:23
+        self.ticks = (self.ticks + 1) % 1000  # multirate.aero:24
 
     def step_outer(self) -> None:
         """LOOP outer, PERIOD 0.04 s (every 4 base ticks)."""
-        err = f32(f32(self.angle_ref - self.angle) * 0.01745329238474369)
-        self.rate_ref = f32(self.K_ANGLE * err)
+        err = f32(f32(self.angle_ref - self.angle) * 0.01745329238474369)  # multirate.aero:18
+        self.rate_ref = f32(self.K_ANGLE * err)  # multirate.aero:19
 
     def step(self) -> None:
         """One base tick (0.01 s): inner every tick, outer every 4th tick."""

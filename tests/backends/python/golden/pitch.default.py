@@ -213,13 +213,13 @@ class PitchPI:
 
     def saturate(self, x: float, limit: float) -> float:
         """PROC saturate<u>(x: F32@u, limit: F32@u) -> F32@u"""
-        return min(max(x, -limit), limit)
+        return min(max(x, -limit), limit)  # pitch.aero:19
 
     def step_control(self) -> None:
         """LOOP control, PERIOD 0.01 s (every base tick)."""
-        err = self.pitch_ref - self.pitch
-        self.integral = self.integral + err * 0.01
-        self.rate_cmd = self.saturate(self.KP * err + self.KI * self.integral, self.RATE_MAX)
+        err = self.pitch_ref - self.pitch  # pitch.aero:23
+        self.integral = self.integral + err * 0.01  # pitch.aero:24
+        self.rate_cmd = self.saturate(self.KP * err + self.KI * self.integral, self.RATE_MAX)  # pitch.aero:25
 
     step = step_control  # one rate group: a step is one run of the loop
 

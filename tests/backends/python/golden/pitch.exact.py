@@ -222,13 +222,13 @@ class PitchPI:
     def saturate(self, x: float, limit: float) -> float:
         """PROC saturate<u>(x: F32@u, limit: F32@u) -> F32@u"""
         x, limit = f32(x), f32(limit)  # as C receives them: binary32
-        return min(max(x, -limit), limit)
+        return min(max(x, -limit), limit)  # pitch.aero:19
 
     def step_control(self) -> None:
         """LOOP control, PERIOD 0.01 s (every base tick)."""
-        err = f32(self.pitch_ref - self.pitch)
-        self.integral = f32(self.integral + f32(err * 0.009999999776482582))
-        self.rate_cmd = self.saturate(f32(f32(self.KP * err) + f32(self.KI * self.integral)), self.RATE_MAX)
+        err = f32(self.pitch_ref - self.pitch)  # pitch.aero:23
+        self.integral = f32(self.integral + f32(err * 0.009999999776482582))  # pitch.aero:24
+        self.rate_cmd = self.saturate(f32(f32(self.KP * err) + f32(self.KI * self.integral)), self.RATE_MAX)  # pitch.aero:25
 
     step = step_control  # one rate group: a step is one run of the loop
 

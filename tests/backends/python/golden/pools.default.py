@@ -263,22 +263,22 @@ class History:
 
     def at(self, i: int) -> float:
         """PROC at(i: I32) -> F64@m"""
-        return self.buffer.get(i, line=16)
+        return self.buffer.get(i, line=16)  # pools.aero:16
 
     def put(self, i: int, x: float) -> None:
         """PROC put(i: I32, x: F64@m)"""
-        self.buffer.set(i, x, line=20)
+        self.buffer.set(i, x, line=20)  # pools.aero:20
 
     def step_record(self) -> None:
         """LOOP record, PERIOD 0.01 s (every base tick)."""
-        self.buffer.set(self.head, self.sample, line=24)
-        self.head = (self.head + 1) % 4
-        total = 0.0
-        for i in range(4):
-            total = total + self.weights.items[i] * self.buffer.items[i]
-        self.mean = total
-        self.probed = self.buffer.get(self._probe, line=31)
-        self.logged = len(self.log)
+        self.buffer.set(self.head, self.sample, line=24)  # pools.aero:24
+        self.head = (self.head + 1) % 4  # pools.aero:25
+        total = 0.0  # pools.aero:26
+        for i in range(4):  # pools.aero:27
+            total = total + self.weights.items[i] * self.buffer.items[i]  # pools.aero:28
+        self.mean = total  # pools.aero:30
+        self.probed = self.buffer.get(self._probe, line=31)  # pools.aero:31
+        self.logged = len(self.log)  # pools.aero:32
 
     step = step_record  # one rate group: a step is one run of the loop
 
@@ -416,9 +416,9 @@ class Ring:
 
     def step_record(self) -> None:
         """LOOP record, PERIOD 0.01 s (every base tick)."""
-        self.samples.items[self.next_] = self.sample
-        self.next_ = (self.next_ + 1) % 8
-        self.oldest = self.samples.items[self.next_]
+        self.samples.items[self.next_] = self.sample  # pools.aero:44
+        self.next_ = (self.next_ + 1) % 8  # pools.aero:45
+        self.oldest = self.samples.items[self.next_]  # pools.aero:46
 
     step = step_record  # one rate group: a step is one run of the loop
 
@@ -511,7 +511,7 @@ class Reader:
 
     def step_read(self) -> None:
         """LOOP read, PERIOD 0.01 s (every base tick)."""
-        self.history.put(self._which, 2.0)
-        self.seen = self.history.buffer.get(self._which, line=56) + self.history.weights.items[0] * 1.0
+        self.history.put(self._which, 2.0)  # pools.aero:55
+        self.seen = self.history.buffer.get(self._which, line=56) + self.history.weights.items[0] * 1.0  # pools.aero:56
 
     step = step_read  # one rate group: a step is one run of the loop

@@ -182,19 +182,19 @@ class Scheduler:
 
     def step_fast(self) -> None:
         """LOOP fast, PERIOD 0.01 s (every base tick)."""
-        self.fast_runs = wrap_i32(self.fast_runs + 1)
-        self.order = 1
-        self.clock = self.clock + 0.01
+        self.fast_runs = wrap_i32(self.fast_runs + 1)  # rates.aero:17
+        self.order = 1  # rates.aero:18
+        self.clock = self.clock + 0.01  # rates.aero:19
 
     def step_medium(self) -> None:
         """LOOP medium, PERIOD 0.02 s (every 2 base ticks)."""
-        self.medium_runs = wrap_i32(self.medium_runs + 1)
-        self.order = wrap_i32(self.order * 10 + 2)
+        self.medium_runs = wrap_i32(self.medium_runs + 1)  # rates.aero:23
+        self.order = wrap_i32(self.order * 10 + 2)  # rates.aero:24
 
     def step_slow(self) -> None:
         """LOOP slow, PERIOD 0.05 s (every 5 base ticks)."""
-        self.slow_runs = wrap_i32(self.slow_runs + 1)
-        self.order = wrap_i32(self.order * 10 + 3)
+        self.slow_runs = wrap_i32(self.slow_runs + 1)  # rates.aero:12
+        self.order = wrap_i32(self.order * 10 + 3)  # rates.aero:13
 
     def step(self) -> None:
         """One base tick (0.01 s): fast every tick, medium every 2nd tick, slow every 5th tick."""

@@ -427,14 +427,14 @@ class Converter:
 
     def step_convert(self) -> None:
         """LOOP convert, PERIOD 0.02 s (every base tick)."""
-        self.altitude_m = self.altitude * 0.3048
-        self.airspeed_ms = self.airspeed * 0.5144444444444445
-        self.heading_rad = self.heading * 0.017453292519943295
-        self.shaft_rad_s = self.shaft * 0.10471975511965978
-        self.kick_ns = self.kick * 4.4482216152605
-        self.pressure_pa = self.pressure * 6894.757293168362
-        self.pressure_kpa = self.pressure * 6.894757293168361
-        self.altitude32_m = self.altitude32 * 0.3048
-        self.same_unit = self.altitude
+        self.altitude_m = self.altitude * 0.3048  # unit_conversions.aero:25
+        self.airspeed_ms = self.airspeed * 0.5144444444444445  # unit_conversions.aero:26
+        self.heading_rad = self.heading * 0.017453292519943295  # unit_conversions.aero:27
+        self.shaft_rad_s = self.shaft * 0.10471975511965978  # unit_conversions.aero:28
+        self.kick_ns = self.kick * 4.4482216152605  # unit_conversions.aero:29
+        self.pressure_pa = self.pressure * 6894.757293168362  # unit_conversions.aero:30
+        self.pressure_kpa = self.pressure * 6.894757293168361  # unit_conversions.aero:31
+        self.altitude32_m = self.altitude32 * 0.3048  # unit_conversions.aero:32
+        self.same_unit = self.altitude  # unit_conversions.aero:33
 
     step = step_convert  # one rate group: a step is one run of the loop
