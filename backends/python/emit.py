@@ -6,6 +6,7 @@ byte-identical from run to run.
 """
 
 import re
+import sys
 from fractions import Fraction
 from math import lcm
 from pathlib import Path
@@ -48,8 +49,10 @@ def emit_module(
 
 def module_file_stem(name: str) -> str:
     """The import name of the generated module: a keyword cannot be imported, and a module named
-    `aerolang` would hide the package its own imports come from."""
-    return name + "_" if name in PYTHON_KEYWORDS or name == "aerolang" else name
+    `aerolang` or like a module of Python's standard library (`struct`, `math`, `typing`) would
+    hide the one its own imports, or the runtime's, come from (issue 12)."""
+    hides = name == "aerolang" or name in sys.stdlib_module_names
+    return name + "_" if name in PYTHON_KEYWORDS or hides else name
 
 
 def module_text(module: nodes.Module, exact: bool = False) -> str:

@@ -573,3 +573,20 @@ def test_a_cache_others_may_write_to_is_refused(tmp_path):
     module = compile_source(LOADED.encode(), "t.aero", "c").module
     with pytest.raises(CLoadError, match="chmod 700"):
         load_module(module, "-O0", cache)
+
+
+@pytest.mark.parametrize("name", ["struct", "math", "typing", "operator"])
+def test_a_module_named_like_the_standard_library_imports_in_python(tmp_path, name):
+    """Sibling of finding 8 for Python: `MODULE struct` wrote struct.py, which hid the standard
+    module the runtime imports (a circular import). The file is `struct_.py`, like a keyword."""
+    source = SMALL.replace("MODULE t", f"MODULE {name}")
+    done = cli(tmp_path, source, "--target", "py", "--exact", "-o", str(tmp_path / "out"))
+    assert done.returncode == 0 and f"{name}_.py" in done.stderr, done.stderr
+    ran = subprocess.run(
+        [sys.executable, "-c", f"import {name}_ as m; c = m.C(); c.step(); print(c.y)"],
+        cwd=tmp_path / "out",
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert ran.stdout == "1.0\n", ran.stderr
