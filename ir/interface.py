@@ -402,7 +402,8 @@ class UnitMismatch(ValueError):
     """Two units of different dimensions (or a point and a difference) cannot be converted."""
 
 
-def _exact(record: Json, what: str) -> tuple[Fraction, int]:
+def _exact(record: Json) -> tuple[Fraction, int]:
+    """The record's factor as (rational, power of pi); a factor with a root, by its value."""
     if record["factor"] is None:
         return Fraction(record["factor_value"]), 0
     return Fraction(record["factor"]), int(record["factor_pi"])
@@ -429,7 +430,7 @@ class Conversion:
             raise UnitMismatch(
                 f"{point['written']} is a temperature point and {other['written']} is not"
             )
-        (fs, ps), (ft, pt) = _exact(source, "source"), _exact(target, "target")
+        (fs, ps), (ft, pt) = _exact(source), _exact(target)
         ratio = fs / ft * _PI ** (ps - pt)
         # SI = factor * x + offset on both sides: y = (fs x + os - ot) / ft
         shift = (Fraction(source["offset"]) - Fraction(target["offset"])) / (ft * _PI**pt)
