@@ -26,44 +26,44 @@ void enums_Autopilot_init(enums_Autopilot_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 enums_Mode_t enums_Autopilot_next(enums_Mode_t m, bool up)
 {
-    if (m == enums_Mode_FAULT) {
+    if (m == enums_Mode_FAULT) { /* enums.aero:21 */
         /* cppcheck-suppress misra-c2012-15.5 ; DEV-C002 a RETURN before the end of a PROC is an early return in C too */
-        return enums_Mode_FAULT;
+        return enums_Mode_FAULT; /* enums.aero:22 */
     } else if (m == enums_Mode_OFF) {
         /* cppcheck-suppress misra-c2012-15.5 ; DEV-C002 a RETURN before the end of a PROC is an early return in C too */
-        return enums_Mode_STANDBY;
+        return enums_Mode_STANDBY; /* enums.aero:24 */
     } else if ((m == enums_Mode_STANDBY) && up) {
         /* cppcheck-suppress misra-c2012-15.5 ; DEV-C002 a RETURN before the end of a PROC is an early return in C too */
-        return enums_Mode_ENGAGED;
+        return enums_Mode_ENGAGED; /* enums.aero:26 */
     } else {
         /* no branch applies */
     }
-    return m;
+    return m; /* enums.aero:28 */
 }
 
 /* LOOP logic PERIOD 0.02 s */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void enums_Autopilot_step_logic(enums_Autopilot_t *self)
 {
-    if (!self->started) {
-        self->mode = self->START;
-        self->started = true;
+    if (!self->started) { /* enums.aero:32 */
+        self->mode = self->START; /* enums.aero:33 */
+        self->started = true; /* enums.aero:34 */
     }
-    self->previous = self->mode;
-    if (self->fault) {
-        self->mode = enums_Mode_FAULT;
+    self->previous = self->mode; /* enums.aero:36 */
+    if (self->fault) { /* enums.aero:37 */
+        self->mode = enums_Mode_FAULT; /* enums.aero:38 */
     } else if (self->disengage && (self->mode == enums_Mode_ENGAGED)) {
-        self->mode = enums_Mode_STANDBY;
+        self->mode = enums_Mode_STANDBY; /* enums.aero:40 */
     } else if (self->engage) {
-        self->mode = enums_Autopilot_next(self->mode, self->gear == enums_Gear_UP);
+        self->mode = enums_Autopilot_next(self->mode, self->gear == enums_Gear_UP); /* enums.aero:42 */
     } else {
         /* no branch applies */
     }
-    if (self->mode != self->previous) {
-        self->changes = aero_add_i32(self->changes, 1);
+    if (self->mode != self->previous) { /* enums.aero:44 */
+        self->changes = aero_add_i32(self->changes, 1); /* enums.aero:45 */
     }
-    if (self->mode == enums_Mode_ENGAGED) {
-        self->engaged_steps = aero_add_i32(self->engaged_steps, 1);
+    if (self->mode == enums_Mode_ENGAGED) { /* enums.aero:47 */
+        self->engaged_steps = aero_add_i32(self->engaged_steps, 1); /* enums.aero:48 */
     }
 }
 

@@ -93,9 +93,9 @@ void tables_Schedule_init(tables_Schedule_t *self)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-C001 public interface of the generated code */
 void tables_Schedule_step_control(tables_Schedule_t *self)
 {
-    self->gain = tables_Schedule_kp(self->airspeed);
-    self->limit = tables_Schedule_stall(self->alpha);
-    self->two_point = tables_Schedule_ramp(self->airspeed);
+    self->gain = tables_Schedule_kp(self->airspeed); /* tables.aero:22 */
+    self->limit = tables_Schedule_stall(self->alpha); /* tables.aero:23 */
+    self->two_point = tables_Schedule_ramp(self->airspeed); /* tables.aero:24 */
 }
 
 /* one base tick: every loop due at this tick, in order of increasing period */

@@ -245,30 +245,30 @@ class Autopilot:
 
     def next_(self, m: int, up: bool) -> int:
         """PROC next(m: Mode, up: BOOL) -> Mode"""
-        if m == Mode.FAULT:
-            return Mode.FAULT
-        elif m == Mode.OFF:
-            return FIRST
-        elif m == Mode.STANDBY and up:
-            return Mode.ENGAGED
-        return m
+        if m == Mode.FAULT:  # enums.aero:21
+            return Mode.FAULT  # enums.aero:22
+        elif m == Mode.OFF:  # enums.aero:21
+            return FIRST  # enums.aero:24
+        elif m == Mode.STANDBY and up:  # enums.aero:21
+            return Mode.ENGAGED  # enums.aero:26
+        return m  # enums.aero:28
 
     def step_logic(self) -> None:
         """LOOP logic, PERIOD 0.02 s (every base tick)."""
-        if not self.started:
-            self.mode = self.START
-            self.started = True
-        self.previous = self.mode
-        if self._fault:
-            self.mode = Mode.FAULT
-        elif self._disengage and self.mode == Mode.ENGAGED:
-            self.mode = Mode.STANDBY
-        elif self._engage:
-            self.mode = self.next_(self.mode, self.gear == Gear.UP)
-        if self.mode != self.previous:
-            self.changes = wrap_i32(self.changes + 1)
-        if self.mode == Mode.ENGAGED:
-            self.engaged_steps = wrap_i32(self.engaged_steps + 1)
+        if not self.started:  # enums.aero:32
+            self.mode = self.START  # enums.aero:33
+            self.started = True  # enums.aero:34
+        self.previous = self.mode  # enums.aero:36
+        if self._fault:  # enums.aero:37
+            self.mode = Mode.FAULT  # enums.aero:38
+        elif self._disengage and self.mode == Mode.ENGAGED:  # enums.aero:37
+            self.mode = Mode.STANDBY  # enums.aero:40
+        elif self._engage:  # enums.aero:37
+            self.mode = self.next_(self.mode, self.gear == Gear.UP)  # enums.aero:42
+        if self.mode != self.previous:  # enums.aero:44
+            self.changes = wrap_i32(self.changes + 1)  # enums.aero:45
+        if self.mode == Mode.ENGAGED:  # enums.aero:47
+            self.engaged_steps = wrap_i32(self.engaged_steps + 1)  # enums.aero:48
 
     step = step_logic  # one rate group: a step is one run of the loop
 

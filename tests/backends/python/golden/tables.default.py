@@ -179,8 +179,8 @@ class Schedule:
 
     def step_control(self) -> None:
         """LOOP control, PERIOD 0.01 s (every base tick)."""
-        self.gain = self.kp(self.airspeed)
-        self.limit = self.stall(self.alpha)
-        self.two_point = self.ramp(self.airspeed)
+        self.gain = self.kp(self.airspeed)  # tables.aero:22
+        self.limit = self.stall(self.alpha)  # tables.aero:23
+        self.two_point = self.ramp(self.airspeed)  # tables.aero:24
 
     step = step_control  # one rate group: a step is one run of the loop
