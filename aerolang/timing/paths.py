@@ -361,6 +361,18 @@ def _multi_entry_cycle(
     return None
 
 
+def _region(blocks: dict[int, Block], comp: set[int], start: int, header: int) -> set[int]:
+    """The blocks of the cycle `comp` reachable from `start` without passing `header`."""
+    region, todo = {start}, [start]
+    while todo:
+        x = todo.pop()
+        for t, _ in blocks[x].succs:
+            if t in comp and t != header and t not in region:
+                region.add(t)
+                todo.append(t)
+    return region
+
+
 def _make_reducible(blocks: dict[int, Block], entry: int, name: str) -> None:
     """Node splitting: a cycle with several entries (gcc makes them from loops with early exits)
     keeps one entry as its header; for each other entry, the blocks of the cycle it reaches
@@ -378,19 +390,21 @@ def _make_reducible(blocks: dict[int, Block], entry: int, name: str) -> None:
             return
         comp, entries = found
         order = {b: k for k, b in enumerate(_reverse_postorder(blocks, entry))}
-        header = min(entries, key=lambda n: order.get(n, len(order)))
+        # the header that needs the least copying (the loop's own header, in gcc's output)
+        header = min(
+            entries,
+            key=lambda h: (
+                h != entry,
+                sum(len(_region(blocks, comp, e, h)) for e in entries if e != h),
+                order.get(h, len(order)),
+            ),
+        )
         for e in entries:
             if e in (header, entry):
                 continue
             # the part of the cycle reachable from e before the header, copied for the edges
             # from outside: the copy leads only to the header or out of the cycle
-            region, todo = {e}, [e]
-            while todo:
-                x = todo.pop()
-                for t, _ in blocks[x].succs:
-                    if t in comp and t != header and t not in region:
-                        region.add(t)
-                        todo.append(t)
+            region = _region(blocks, comp, e, header)
             copies = {}
             for x in sorted(region):
                 copies[x] = next_key
