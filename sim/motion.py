@@ -97,9 +97,37 @@ class Motion:
             self.airframe = rig_airframe(
                 scenario.dynamics, scenario.flight, planform(scenario.wing, span), solve, trim
             )
-            self.state = initial_state(self.airframe)
             lift = scenario.flight.weight - self.airframe.trim_tail_lift
         self.aero.warm_up(span, camber, airspeed, lift=lift)
+        if self.flown and self.aero.free_wake:
+            self._retrim_on_the_wake(span, camber, airspeed)
+        if self.flown:
+            self.state = initial_state(self.airframe)
+
+    def _retrim_on_the_wake(self, span: float, camber: float, airspeed: float) -> None:
+        """The free wake carries the weight at a slightly different angle and moment than the
+        quasi-steady lattice the airframe was rigged on: re-balance the tail's share on the
+        developed wake (a few trimmed steps each) and re-rig its incidence, so t = 0 is in
+        equilibrium for the model flown."""
+        airframe, weight = self.airframe, self.scenario.flight.weight
+        wing = planform(self.scenario.wing, span)
+        tail_lift = airframe.trim_tail_lift
+        for _ in range(4):
+            for _ in range(10):
+                loads = self.aero.solve(span, camber, airspeed, lift=weight - tail_lift).loads
+            moment = wing_forces(loads, wing, airframe, loads.alpha).moment
+            tail_lift = moment / airframe.tail_arm
+        self.aero.unconverged_steps = 0
+        cfg = airframe.config
+        q_dyn = 0.5 * airframe.rho * airspeed * airspeed
+        downwash = 2.0 * loads.CL / (math.pi * airframe.aspect_ratio)
+        share = q_dyn * cfg.tail_efficiency * cfg.tail_area * airframe.tail_lift_slope
+        self.airframe = dataclasses.replace(
+            airframe,
+            tail_incidence=(weight - loads.lift) / share - loads.alpha + downwash,
+            trim_alpha=loads.alpha,
+            trim_tail_lift=weight - loads.lift,
+        )
 
     def solve(
         self, span: float, camber: float, airspeed: float
