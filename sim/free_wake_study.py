@@ -23,6 +23,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+import scipy.signal
 from aerolang.sim.gust import kussner
 from aerolang.sim.run import SimulationResult, TimeSeries, simulate
 from aerolang.sim.scenario import Scenario
@@ -62,7 +63,7 @@ def kussner_peak_ratio(gradient_distance: float, chord: float) -> float:
         s <= 2.0 * gradient_distance / b, 0.5 * (1.0 - np.cos(np.pi * s * b / gradient_distance)), 0
     )
     rate = np.gradient(shape, ds)
-    response = np.convolve(rate, kussner(s))[: s.size] * ds
+    response = scipy.signal.fftconvolve(rate, kussner(s))[: s.size] * ds
     return float(np.max(response))
 
 

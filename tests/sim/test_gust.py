@@ -84,3 +84,13 @@ def test_sharp_edged_gust_response_converges_to_kussner_in_the_2d_limit():
     for at in (1.0, 2.0, 4.0, 6.0):
         assert 0.0 < errors[8][at] < errors[4][at], at
     assert errors[8][4.0] < 0.04 and errors[8][6.0] < 0.035
+
+
+def test_kussner_peak_ratio_of_a_1_cosine_gust_tends_to_quasi_steady_for_long_gusts():
+    """The 2-D reference of the free-wake study: the peak of the Kussner convolution over the
+    gust's own peak, rising with the gradient distance towards 1 (quasi-steady)."""
+    from aerolang.sim.free_wake_study import kussner_peak_ratio
+
+    ratios = [kussner_peak_ratio(h, 0.2) for h in (0.25, 0.5, 1.0, 2.5, 20.0)]
+    assert np.all(np.diff(ratios) > 0.0)
+    assert 0.4 < ratios[0] < 0.6 and ratios[-1] > 0.98
