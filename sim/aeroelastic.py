@@ -207,6 +207,8 @@ class CoupledAero:
             True,
             lattice.core_size,
             lattice.elastic_geometry,
+            wake_legs=lattice.wake_legs,
+            forces=lattice.forces,
         )
         self.scenario = scenario
         self.dt = scenario.simulation.dt

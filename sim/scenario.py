@@ -399,6 +399,16 @@ class LatticeConfig(_Section):
         ("exact", "linearised"),
         "exact: the elastic shape moves the lattice; linearised: it turns the normals only",
     )
+    wake_legs: str = choice(
+        "planar",
+        ("planar", "freestream"),
+        "steady lattice: trailing legs in the root chord plane (planar) or along the freestream",
+    )
+    forces: str = choice(
+        "freestream",
+        ("freestream", "local"),
+        "steady lattice: Kutta-Joukowski with the freestream or with the local velocity",
+    )
 
     def __post_init__(self) -> None:
         self._validate(self.SECTION)
