@@ -50,18 +50,30 @@ class CoupledSolution:
 
     loads: AeroLoads
     beam: BeamResponse | None  # None for the rigid wing; along the spar (xi, w, theta)
-    shape: ElasticShape | None  # the beam's answer as the lattice sees it (streamwise twist)
     iterations: int  # lattice solves used
     converged: bool
+    spar_sweep: float = 0.0  # rad, of the spar the beam runs along
+
+    @property
+    def shape(self) -> ElasticShape | None:
+        """The beam's answer as the lattice sees it (deflection and streamwise twist)."""
+        if self.beam is None:
+            return None
+        cos, sin = math.cos(self.spar_sweep), math.sin(self.spar_sweep)
+        beam = self.beam
+        return ElasticShape(beam.y * cos, beam.deflection, cos * beam.twist - sin * beam.slope)
 
     @property
     def tip_deflection(self) -> float:
-        return 0.0 if self.shape is None else float(self.shape.w[-1])
+        return 0.0 if self.beam is None else float(self.beam.deflection[-1])
 
     @property
     def tip_twist(self) -> float:
         """Streamwise tip twist (rotation about y, nose-up positive) [rad]."""
-        return 0.0 if self.shape is None else float(self.shape.phi[-1])
+        if self.beam is None:
+            return 0.0
+        cos, sin = math.cos(self.spar_sweep), math.sin(self.spar_sweep)
+        return float(cos * self.beam.twist[-1] - sin * self.beam.slope[-1])
 
 
 def nodal_forces(
@@ -170,14 +182,13 @@ class AeroelasticWing:
         """The loads `loads_on` gives for the current shape, and the beam's answer to them, repeated
         from the shape it answers until the two agree to tolerance (the rigid wing: once)."""
         if self.structure.rigid:
-            return CoupledSolution(loads_on(None), None, None, 1, True)
+            return CoupledSolution(loads_on(None), None, 1, True)
         for iteration in range(1, self.settings.max_iterations + 1):  # noqa: B007 (the count is returned)
             loads = loads_on(self.shape(wing))
             response, converged = self.update(loads, wing)
             if converged:
                 break
-        answer = self._as_shape(self._beam, wing.spar_sweep, response.deflection, response.twist)
-        return CoupledSolution(loads, response, answer, iteration, converged)
+        return CoupledSolution(loads, response, iteration, converged, wing.spar_sweep)
 
 
 def wake_settings(scenario: Scenario) -> WakeSettings:

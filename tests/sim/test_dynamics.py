@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from aerolang.ir.interface import declared
 from aerolang.sim.aeroelastic import CoupledAero
 from aerolang.sim.dynamics import initial_state, rig_airframe, wing_forces, wing_pitching_moment
 from aerolang.sim.flight import planform
@@ -108,7 +109,19 @@ def test_one_minus_cosine_gust_lifts_the_flown_vehicle_and_not_the_trimmed_one()
 
 
 def test_pitch_channel_from_the_controller_overrides_the_altitude_hold():
+    units = {"cl_meas": "1", "airspeed": "m/s", "span_meas": "m", "camber_meas": "1"}
+    units |= {"span_cmd": "m", "camber_cmd": "1"}
+
     class PitchUp:
+        __interface__ = declared(
+            "tests",
+            "PitchUp",
+            0.01,
+            [
+                ("OUTPUT" if name.endswith("_cmd") else "INPUT", name, "F64", unit, 0.0)
+                for name, unit in units.items()
+            ],
+        )
         cl_meas = airspeed = span_meas = camber_meas = 0.0
         span_cmd, camber_cmd = 0.868, 0.18
         pitch_cmd = 0.0
