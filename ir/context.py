@@ -8,9 +8,10 @@ from fractions import Fraction
 from typing import TYPE_CHECKING
 
 from aerolang.frontend import ast
-from aerolang.ir import nodes
+from aerolang.ir import nodes, semantics
 from aerolang.ir.numbers import literal_value
-from aerolang.ir.types import BOOL, ERROR, I32, Enum, Error, Float, List, Pool, Type
+from aerolang.ir.ops import FROM_SOURCE
+from aerolang.ir.types import BOOL, ERROR, F64, I32, Enum, Error, Float, List, Pool, Type
 from aerolang.ir.unit_resolve import UnitScope
 from aerolang.ir.units import ONE
 
@@ -182,8 +183,8 @@ class ModuleContext:
 
     def evaluate(self, e: ast.Expr, hint: Type | None, quiet: bool = False) -> nodes.Const | None:
         """Evaluate a constant expression, or None (after a diagnostic unless `quiet`)."""
+        from aerolang.ir.consteval import NotConstant, evaluate_block
         from aerolang.ir.lowering import BodyLowerer
-        from aerolang.ir.passes.consteval import NotConstant, evaluate_block
 
         diags = Diagnostics() if quiet else self.diags
         errors_before = len(diags.items)
@@ -214,12 +215,15 @@ class ModuleContext:
                 p, q = self.constant_rational(a), self.constant_rational(b)
                 if p is None or q is None or (op == "/" and q == 0):
                     return None
-                return {"+": p + q, "-": p - q, "*": p * q, "/": p / q if q else None}[op]
+                # rational arithmetic, as constants of a float type compute it
+                value = semantics.binary(FROM_SOURCE[op], p, q, F64, exact=True)
+                return value if isinstance(value, Fraction | int) else None
             case ast.Name(name=name) if name in self.consts:
                 definition, _ = self.consts[name]
+                value = definition.value.value
                 if isinstance(definition.type, Float) and not definition.type.unit.is_one:
                     return None
-                return Fraction(definition.value.value)
+                return None if isinstance(value, float) else Fraction(value)  # inf, NaN
         return None
 
 

@@ -6,15 +6,18 @@ scale stays exact (2^(1/2)). Equality is exact; only `value()` rounds, once, to 
 
 import math
 from dataclasses import dataclass
-from decimal import Context, Decimal, localcontext
+from decimal import MAX_EMAX, MIN_EMIN, Context, Decimal, localcontext
 from fractions import Fraction
 from functools import cache
 from math import gcd, isqrt
 
 from aerolang.ir.floats import round_binary32, round_binary64
+from aerolang.ir.numbers import MAX_EXACT_BITS
 
 PI = "pi"
-_PI_DIGITS = Decimal("3.14159265358979323846264338327950288419716939937510582097494459")
+_PI_DIGITS = Decimal(  # 120 digits: enough for the 100-digit constant evaluation
+    "3.14159265358979323846264338327950288419716939937510582097494459230781640628620899862803482534211706798214808651328230664709"
+)
 
 
 @dataclass(frozen=True, slots=True)
@@ -70,8 +73,16 @@ class Magnitude:
         return sum(float(e) * math.log10(math.pi if b == PI else b) for b, e in self.factors)
 
     @property
+    def exact_bits(self) -> int:
+        """About how many bits the exact value's numerator and denominator take together."""
+        return sum(int(abs(e) * (b.bit_length() if b != PI else 2)) for b, e in self.factors)
+
+    @property
     def rational(self) -> Fraction | None:
-        """The exact value when it is rational (integer exponents, no pi), else None."""
+        """The exact value when it is rational (integer exponents, no pi) and of a size exact
+        arithmetic handles (MAX_EXACT_BITS: `ft^1000000` is not computed out), else None."""
+        if self.exact_bits > MAX_EXACT_BITS:
+            return None
         numerator = denominator = 1
         for b, e in self.factors:
             if isinstance(b, str) or e.denominator != 1:  # pi is the one base that is not a prime
@@ -91,14 +102,19 @@ class Magnitude:
         binary64 on the way to binary32."""
         exact = self.rational
         if exact is None:
-            exact = self._approximation()
+            approximation = self.decimal(60)
+            if approximation.adjusted() > 400:  # beyond binary64: IEEE rounds to infinity
+                return math.inf
+            if approximation.adjusted() < -400:
+                return 0.0
+            exact = Fraction(approximation)
         return round_binary32(exact) if bits == 32 else round_binary64(exact)
 
-    def _approximation(self) -> Fraction:
-        """The scale to 60 significant digits: far closer than any binary64 rounding boundary
-        could require for the scales of real units."""
+    def decimal(self, digits: int) -> Decimal:
+        """The scale to `digits` significant digits, with an unbounded exponent: with 60, far
+        closer than any binary64 rounding boundary could require for the scales of real units."""
         with localcontext() as ctx:
-            ctx.prec = 60
+            ctx.prec, ctx.Emax, ctx.Emin = digits + 5, MAX_EMAX, MIN_EMIN
             total = Decimal(1)
             for b, e in self.factors:
                 base = _PI_DIGITS if b == PI else Decimal(b)
@@ -106,7 +122,8 @@ class Magnitude:
                     total *= base ** int(e)
                 else:
                     total *= (base.ln() * Decimal(e.numerator) / Decimal(e.denominator)).exp()
-            return Fraction(total)
+            ctx.prec = digits
+            return +total
 
     def __str__(self) -> str:
         """`0.3048`, `1/3`, `pi/180`, `2^(1/2)`: exact, readable."""

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from aerolang.ir.magnitude import Magnitude
+from aerolang.ir.ops import Builtin, Op
 from aerolang.ir.types import Enum, Error, Float, Scalar, Type
 
 from aerolang.source import Span
@@ -81,10 +82,10 @@ Variable = Local | FieldRef
 
 @dataclass(frozen=True, slots=True)
 class BinOp:
-    """Arithmetic (+ - * / %) and comparison (< <= > >= == !=); I32 arithmetic wraps."""
+    """Arithmetic (+ - * / %) and comparison (< <= > >= == !=); ir/semantics.py defines them."""
 
     dest: Temp
-    op: str
+    op: Op
     left: Operand
     right: Operand
     span: Span
@@ -93,7 +94,7 @@ class BinOp:
 @dataclass(frozen=True, slots=True)
 class UnOp:
     dest: Temp
-    op: str  # "neg" or "not"
+    op: Op  # NEG or NOT
     operand: Operand
     span: Span
 
@@ -122,7 +123,7 @@ class Call:
     """A built-in function (sin, sqrt, clamp, is_nan, ...)."""
 
     dest: Temp
-    func: str
+    func: Builtin
     args: tuple[Operand, ...]
     span: Span
 
@@ -189,7 +190,7 @@ class Logical:
     """Short-circuit AND/OR: `right_block` runs only when `left` does not decide the result."""
 
     dest: Temp
-    op: str  # "and" or "or"
+    op: Op  # AND or OR
     left: Operand
     right_block: Block
     right: Operand

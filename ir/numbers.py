@@ -11,6 +11,10 @@ from fractions import Fraction
 from functools import lru_cache
 
 MAX_EXACT_DIGITS = 400
+# Exact constant arithmetic keeps a rational while its numerator and denominator together need
+# at most this many bits (ir/semantics.py; unit scales, ir/magnitude.py): far beyond binary64's
+# range and precision, and cheap to compute with.
+MAX_EXACT_BITS = 4096
 MAX_EXACT_EXPONENT = 400
 _NUMBER = re.compile(r"(?P<int>[0-9]+)(?:\.(?P<frac>[0-9]+))?(?:[eE](?P<exp>[+-]?[0-9]+))?")
 

@@ -4,18 +4,53 @@ Run after lowering and after each pass in the tests; a violation is a compiler b
 error, so it raises instead of reporting a diagnostic.
 """
 
+from fractions import Fraction
 from typing import NoReturn
 
 from aerolang.ir import nodes
-from aerolang.ir.types import Bool, Error, Float, Int, List, Pool, Type
+from aerolang.ir.ops import Op
+from aerolang.ir.semantics import I32_MAX, I32_MIN
+from aerolang.ir.types import Bool, Enum, Error, Float, Int, List, Pool, Type
 
 
 class VerifyError(AssertionError):
     pass
 
 
+def check_constant(const: nodes.Const, where: str) -> None:
+    """A constant holds a value of its type: an I32 within the I32 range (a constant that escaped
+    the wrap-around would be a different number in every backend), a BOOL a bool, a float an
+    exact rational or a binary64 value."""
+    value, t = const.value, const.type
+    match t:
+        case Int():
+            ok = type(value) is int and I32_MIN <= value <= I32_MAX
+        case Bool():
+            ok = type(value) is bool
+        case Enum(members=members):
+            ok = type(value) is int and 0 <= value < len(members)
+        case Float():
+            ok = type(value) in (Fraction, int, float)
+        case _:
+            ok = False
+    if not ok:
+        raise VerifyError(f"{where}: constant {value!r} is not a value of type {t}")
+
+
+def _check_typed_constant(const: nodes.Const, expected: Type, where: str) -> None:
+    check_constant(const, where)
+    if const.type != expected:
+        raise VerifyError(f"{where}: constant of type {const.type}, declared {expected}")
+
+
 def verify_module(module: nodes.Module) -> None:
     comps = {c.name: c for c in module.components}
+    for c in module.consts:
+        _check_typed_constant(c.value, c.type, f"CONST {c.name}")
+    for comp in module.components:
+        _verify_declarations(comp, comps)
+    for inst in module.instances:
+        _verify_instance(inst, comps, f"INSTANCE {inst.name}")
     for comp in module.components:
         fields = {f.name: f for f in comp.fields}
         subs = {i.name: comps[i.component] for i in comp.instances}
@@ -31,6 +66,29 @@ def verify_module(module: nodes.Module) -> None:
         periods = [loop.period_seconds for loop in comp.loops]
         if periods != sorted(periods):
             raise VerifyError(f"{comp.name}: loops are not in schedule order")
+
+
+def _verify_declarations(comp: nodes.Component, comps: dict[str, nodes.Component]) -> None:
+    for f in comp.fields:
+        if f.init is not None:
+            element = f.type.element if isinstance(f.type, (Pool, List)) else f.type
+            _check_typed_constant(f.init, element, f"{comp.name}.{f.name}")
+    for inst in comp.instances:
+        _verify_instance(inst, comps, f"{comp.name}.{inst.name}")
+    for loop in comp.loops:
+        check_constant(loop.period, f"{comp.name}.{loop.name} PERIOD")
+        if not isinstance(loop.period.type, Float) or loop.period_seconds <= 0:
+            raise VerifyError(f"{comp.name}.{loop.name}: the period is not a positive time")
+
+
+def _verify_instance(inst: nodes.Instance, comps: dict[str, nodes.Component], where: str) -> None:
+    if inst.component not in comps:
+        raise VerifyError(f"{where}: unknown component {inst.component}")
+    params = {f.name: f.type for f in comps[inst.component].fields if f.kind == "PARAM"}
+    for name, value in inst.args:
+        if name not in params:
+            raise VerifyError(f"{where}: {inst.component} has no PARAM {name}")
+        _check_typed_constant(value, params[name], f"{where}({name})")
 
 
 class _Verifier:
@@ -57,6 +115,8 @@ class _Verifier:
 
     def operand(self, instr, op, locals_, temps) -> None:
         match op:
+            case nodes.Const():
+                check_constant(op, f"{self.comp.name}, line {instr.span.line}")
             case nodes.Temp(id=i) if i not in temps:
                 self.fail(instr, f"temporary %{i} used before its definition")
             case nodes.Local(name=n) if n not in locals_:
@@ -171,8 +231,8 @@ class _Verifier:
             self.instr(instr, locals_, temps)
 
 
-def _check_binop(v: _Verifier, instr, op: str, a: Type, b: Type, d: Type) -> None:
-    if op in ("lt", "le", "gt", "ge", "eq", "ne"):
+def _check_binop(v: _Verifier, instr, op: Op, a: Type, b: Type, d: Type) -> None:
+    if op.is_comparison:
         if not isinstance(d, Bool) or (
             a != b and not (isinstance(a, Float) and isinstance(b, Float) and a.unit == b.unit)
         ):
@@ -185,7 +245,7 @@ def _check_binop(v: _Verifier, instr, op: str, a: Type, b: Type, d: Type) -> Non
         or not a.bits == b.bits == d.bits
     ):
         v.fail(instr, f"'{op}' of {a} and {b} giving {d}")
-    if op in ("add", "sub") and not a.unit == b.unit == d.unit:
+    if op in (Op.ADD, Op.SUB) and not a.unit == b.unit == d.unit:
         v.fail(instr, f"'{op}' of different units")
-    if (op == "mul" and d.unit != a.unit * b.unit) or (op == "div" and d.unit != a.unit / b.unit):
+    if (op is Op.MUL and d.unit != a.unit * b.unit) or (op is Op.DIV and d.unit != a.unit / b.unit):
         v.fail(instr, f"'{op}' result unit is wrong")

@@ -15,19 +15,17 @@ from collections import Counter
 from dataclasses import dataclass
 from typing import TypeGuard
 
-from aerolang.backends.c import fold
 from aerolang.backends.c.literals import (
     c_type,
     const_literal,
     float_literal,
-    int_literal,
-    rounded,
     value_literal,
 )
 from aerolang.backends.c.operands import operands
 from aerolang.backends.c.symbols import ComponentSymbols, ModuleSymbols
-from aerolang.ir import nodes
-from aerolang.ir.semantics import i32_from_float, wrap_i32
+from aerolang.ir import nodes, semantics
+from aerolang.ir.builtins import PORTABLE
+from aerolang.ir.ops import Builtin, Op
 from aerolang.ir.types import Bool, Enum, Error, Float, Int, Pool
 from aerolang.ir.walk import instructions, loop_breaks
 
@@ -36,10 +34,18 @@ _COMMENT = re.compile(r"/\*.*?\*/")
 # MISRA deviations, documented in docs/misra-deviations.md
 SECOND_BREAK = "DEV-C003 a BREAK of the source beside the loop's own exit"
 EARLY_RETURN = "DEV-C002 a RETURN before the end of a PROC is an early return in C too"
-FLOAT_OPS = {"add": "+", "sub": "-", "mul": "*", "div": "/"}
-COMPARE_OPS = {"lt": "<", "le": "<=", "gt": ">", "ge": ">=", "eq": "==", "ne": "!="}
-TRANSCENDENTAL = ("sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "log", "hypot")
-IEEE_FUNCTIONS = {"sqrt": "sqrt", "floor": "floor", "abs": "fabs"}  # exact in every libm
+FLOAT_OPS = {Op.ADD: "+", Op.SUB: "-", Op.MUL: "*", Op.DIV: "/"}
+COMPARE_OPS = {Op.LT: "<", Op.LE: "<=", Op.GT: ">", Op.GE: ">=", Op.EQ: "==", Op.NE: "!="}
+I32_OPS = {Op.ADD: "add", Op.SUB: "sub", Op.MUL: "mul", Op.DIV: "div", Op.MOD: "mod"}
+# exact in every libm
+IEEE_FUNCTIONS = {Builtin.SQRT: "sqrt", Builtin.FLOOR: "floor", Builtin.ABS: "fabs"}
+RUNTIME_FUNCTIONS = {
+    Builtin.MIN: "min",
+    Builtin.MAX: "max",
+    Builtin.CLAMP: "clamp",
+    Builtin.IS_NAN: "is_nan",
+    Builtin.IS_FINITE: "is_finite",
+}
 
 
 @dataclass(frozen=True, slots=True)
@@ -168,14 +174,8 @@ class BodyWriter:
             case nodes.FieldRef():
                 return Expr(self.field(op), False)
             case nodes.ConstRef(name=n, type=t):
-                value = self.symbols.consts[n]
                 assert not isinstance(t, Error)  # code is generated for programs without errors
-                return Expr(
-                    float_literal(rounded(value.value, t.bits), t.bits)
-                    if isinstance(t, Float)
-                    else const_literal(nodes.Const(value.value, t)),
-                    False,
-                )
+                return Expr(const_literal(nodes.Const(self.symbols.consts[n].value, t)), False)
         raise AssertionError(op)
 
     def simple(self, op: nodes.Operand) -> Expr:
@@ -213,14 +213,18 @@ class BodyWriter:
         return f"{base}[{i.text}]"
 
     def fold(self, i: nodes.BinOp | nodes.UnOp | nodes.Call) -> bool:
-        """A pure instruction of constant operands becomes the literal of its result."""
+        """A pure instruction of constant operands becomes the literal of its result, computed
+        by the IR's semantics at run-time precision, so folding never changes a result bit.
+        Folding keeps constant subexpressions out of the C: gcc would fold them too, but
+        cppcheck's value-flow reports a call such as `sqrt(-0.999)` (always NaN in AeroLang) as
+        an invalid argument. The portable functions stay calls of the portable library."""
+        if isinstance(i, nodes.Call) and i.func in PORTABLE:
+            return False
         ops = operands(i)
-        values = [self.runtime_value(op) for op in ops]
-        if None in values:
+        values = {id(op): self.runtime_value(op) for op in ops}
+        if None in values.values():
             return False
-        value = fold.evaluate(i, values)
-        if value is None:
-            return False
+        value = semantics.evaluate(i, lambda op: values[id(op)], exact=False)
         for op in ops:
             self.val(op)  # consumed
         self.const_temps[i.dest.id] = value
@@ -233,11 +237,7 @@ class BodyWriter:
         if isinstance(op, nodes.Temp):
             return self.const_temps.get(op.id)
         value = self.constant_value(op)
-        if value is None:
-            return None
-        if isinstance(op.type, Float):
-            return rounded(value, op.type.bits)
-        return bool(value) if isinstance(op.type, Bool) else int(value)
+        return None if value is None else semantics.round_to(value, op.type)
 
     def constant_value(self, op: nodes.Operand):
         """The exact value of a Const or CONST operand (None for anything else)."""
@@ -348,16 +348,9 @@ class BodyWriter:
         match i:
             case nodes.BinOp():
                 self.define(i.dest, self.binop(i))
-            case nodes.UnOp(dest=d, op="not", operand=a):
+            case nodes.UnOp(dest=d, op=Op.NOT, operand=a):
                 self.define(d, Expr(f"!{self.val(a).nested()}", True))
-            case nodes.UnOp(dest=d, op="neg", operand=a) if (
-                isinstance(d.type, Int) and (constant := self.constant(a)) is not None
-            ):
-                negated = wrap_i32(-constant)
-                self.val(a)  # consumed
-                self.const_temps[d.id] = negated
-                self.define(d, Expr(int_literal(negated), False))
-            case nodes.UnOp(dest=d, op="neg", operand=a):
+            case nodes.UnOp(dest=d, op=Op.NEG, operand=a):
                 if isinstance(d.type, Int):
                     self.define(d, Expr(f"aero_neg_i32({self.val(a).text})", False))
                 else:
@@ -457,11 +450,11 @@ class BodyWriter:
         if isinstance(t, (Int, Bool, Enum)) and i.op in COMPARE_OPS and a.text == b.text:
             # x == x of an I32 or BOOL (pure operands) is a constant, and gcc -Wall -Werror
             # refuses the self-comparison
-            return Expr("true" if i.op in ("eq", "le", "ge") else "false", False)
+            return Expr("true" if i.op in (Op.EQ, Op.LE, Op.GE) else "false", False)
         if i.op in COMPARE_OPS:
             return Expr(f"{a.nested()} {COMPARE_OPS[i.op]} {b.nested()}", True)
         if isinstance(t, Int):
-            return Expr(f"aero_{i.op}_i32({a.text}, {b.text})", False)
+            return Expr(f"aero_{I32_OPS[i.op]}_i32({a.text}, {b.text})", False)
         if i.op in FLOAT_OPS:
             return Expr(f"{a.nested()} {FLOAT_OPS[i.op]} {b.nested()}", True)
         raise AssertionError(f"{i.op} on {t}")
@@ -474,14 +467,9 @@ class BodyWriter:
         value = self.constant_value(operand)
         if value is not None:
             self.val(operand)  # consumed
-            exact = value if isinstance(source, Int) else rounded(value, source.bits)
-            if isinstance(target, Int):
-                as_int = i32_from_float(exact)
-                self.const_temps[dest.id] = as_int
-                return Expr(int_literal(as_int), False)
-            as_float = rounded(exact, target.bits)
-            self.const_temps[dest.id] = as_float
-            return Expr(float_literal(as_float, target.bits), False)
+            result = semantics.cast(semantics.round_to(value, source), source, target)
+            self.const_temps[dest.id] = result
+            return Expr(value_literal(result, target), False)
         x = self.simple(operand)
         if isinstance(target, Int):
             assert isinstance(source, Float)  # I32() of an I32 is no cast
@@ -491,14 +479,14 @@ class BodyWriter:
     def call(self, i: nodes.Call) -> Expr:
         args = [self.val(a).text for a in i.args]
         t = i.args[0].type
-        if i.func in TRANSCENDENTAL:
-            name = f"aero_{i.func}" + ("f" if isinstance(t, Float) and t.bits == 32 else "")
+        if i.func in PORTABLE:
+            name = f"aero_{i.func.value}" + ("f" if isinstance(t, Float) and t.bits == 32 else "")
         elif i.func in IEEE_FUNCTIONS and isinstance(t, Float):
             name = IEEE_FUNCTIONS[i.func] + ("f" if t.bits == 32 else "")
-        elif i.func == "abs":
+        elif i.func is Builtin.ABS:
             name = "aero_abs_i32"
-        elif i.func in ("min", "max", "clamp", "is_nan", "is_finite"):
-            name = f"aero_{i.func}_{_suffix(t)}"
+        elif i.func in RUNTIME_FUNCTIONS:
+            name = f"aero_{RUNTIME_FUNCTIONS[i.func]}_{_suffix(t)}"
         else:
             raise AssertionError(f"the C backend has no built-in {i.func}")
         return Expr(f"{name}({', '.join(args)})", False)
@@ -515,7 +503,7 @@ class BodyWriter:
 
     def logical(self, i: nodes.Logical) -> None:
         if isinstance(i.left, nodes.Const):  # TRUE AND x is x; FALSE AND x is FALSE (x not run)
-            if i.left.value == (i.op == "and"):
+            if i.left.value == (i.op is Op.AND):
                 self.block(i.right_block)
                 self.define(i.dest, self.val(i.right))
             else:
@@ -523,14 +511,14 @@ class BodyWriter:
             return
         left = self.val(i.left)
         right = self.pure(i.right_block, i.right, tail_call=False)  # no effect in && (rule 13.5)
-        operator = "&&" if i.op == "and" else "||"
+        operator = "&&" if i.op is Op.AND else "||"
         if right is not None:
             self.define(i.dest, Expr(f"{left.nested()} {operator} {right.nested()}", True))
             return
         self.flush()
         name = f"t{i.dest.id}"
         self.line(f"bool {name} = {left.text};")
-        self.line(f"if ({name if i.op == 'and' else '!' + name}) {{")
+        self.line(f"if ({name if i.op is Op.AND else '!' + name}) {{")
         self.depth += 1
         self.block(i.right_block, tail_call=True)
         value = self.val(i.right)

@@ -1,10 +1,9 @@
 """C spellings of AeroLang types and constants: exact hex-float literals, typed integers."""
 
 import math
-from fractions import Fraction
 
 from aerolang.ir import nodes
-from aerolang.ir.floats import round_binary32, round_binary64
+from aerolang.ir.semantics import constant_value
 from aerolang.ir.types import Bool, Enum, Float, Int, Pool, Type
 
 
@@ -36,19 +35,6 @@ def enum_storage(t: Enum) -> str:
     """The fixed-width unsigned integer that holds every value of the ENUM."""
     n = len(t.members)
     return "uint8_t" if n <= 1 << 8 else "uint16_t" if n <= 1 << 16 else "uint32_t"
-
-
-def rounded(value: Fraction | int | float, bits: int) -> float:
-    """The exact value rounded once to binary32 or binary64 (infinity when it overflows); a
-    NaN or an infinity stays what it is."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return value
-    if bits == 32:
-        return round_binary32(Fraction(value))
-    try:
-        return round_binary64(Fraction(value))
-    except OverflowError:
-        return math.inf if value > 0 else -math.inf
 
 
 def float_literal(x: float, bits: int) -> str:
@@ -91,7 +77,7 @@ def const_literal(c: nodes.Const) -> str:
     if isinstance(t, Int):
         return int_literal(int(c.value))
     if isinstance(t, Float):
-        return float_literal(rounded(c.value, t.bits), t.bits)
+        return float_literal(constant_value(c), t.bits)
     if isinstance(t, Enum):
         return enum_constant(t, int(c.value))
     raise ValueError(f"the C backend has no constant of type {t}")

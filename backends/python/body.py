@@ -17,6 +17,7 @@ from aerolang.backends.python import operators
 from aerolang.backends.python.operators import ATOM, Expr
 from aerolang.backends.python.text import string
 from aerolang.ir import nodes
+from aerolang.ir.ops import Op
 from aerolang.ir.passes.backend_support import PYTHON_MAX_BLOCK_DEPTH
 from aerolang.ir.walk import instructions
 
@@ -347,7 +348,7 @@ class BodyEmitter:
         if fold and not right.prelude:
             return operators.logical(instr.op, left, right.operands[0]), False
         name = f"_t{instr.dest.id}"  # AND/OR as statements: the right side runs only when needed
-        test = name if instr.op == "and" else f"not {name}"
+        test = name if instr.op is Op.AND else f"not {name}"
         out.prelude += [f"{name} = {left.text}", f"if {test}:"]
         out.prelude += [INDENT + s for s in right.prelude] + [
             f"{INDENT}{name} = {right.operands[0].text}"

@@ -5,20 +5,20 @@ I32() conversion and, under --exact, rounding to binary32)."""
 
 import math
 from dataclasses import dataclass
-from fractions import Fraction
 
 from aerolang.backends.python.names import python_name
 from aerolang.ir import nodes
-from aerolang.ir.floats import round_binary32, round_binary64
+from aerolang.ir.builtins import PORTABLE
 from aerolang.ir.magnitude import Magnitude
-from aerolang.ir.types import Bool, Enum, Float, Int, Pool
+from aerolang.ir.ops import Builtin, Op
+from aerolang.ir.semantics import constant_value
+from aerolang.ir.types import F64, Bool, Enum, Float, Int, Pool
 
 # Python precedence, loosest first.
 OR, AND, NOT, CMP, ADD, MUL, UNARY, ATOM = 3, 4, 5, 6, 11, 12, 13, 16
 
-COMPARE = {"lt": "<", "le": "<=", "gt": ">", "ge": ">=", "eq": "==", "ne": "!="}
-ARITH = {"add": ("+", ADD), "sub": ("-", ADD), "mul": ("*", MUL), "div": ("/", MUL)}
-TRANSCENDENTAL = ("sin", "cos", "tan", "asin", "acos", "atan", "exp", "log", "atan2", "hypot")
+COMPARE = {Op.LT: "<", Op.LE: "<=", Op.GT: ">", Op.GE: ">=", Op.EQ: "==", Op.NE: "!="}
+ARITH = {Op.ADD: ("+", ADD), Op.SUB: ("-", ADD), Op.MUL: ("*", MUL), Op.DIV: ("/", MUL)}
 
 
 @dataclass(frozen=True, slots=True)
@@ -47,9 +47,9 @@ def compare(op: str, a: Expr, b: Expr) -> Expr:
     return Expr(f"{parens(a, CMP).text} {op} {parens(b, CMP).text}", CMP, a.events + b.events)
 
 
-def logical(op: str, a: Expr, b: Expr) -> Expr:
-    prec = AND if op == "and" else OR
-    return binary(op, prec, a, b)
+def logical(op: Op, a: Expr, b: Expr) -> Expr:
+    prec = AND if op is Op.AND else OR
+    return binary("and" if op is Op.AND else "or", prec, a, b)
 
 
 def call(func: str, args: list[Expr], own: tuple = ()) -> Expr:
@@ -163,7 +163,7 @@ class Printer:
         match instr:
             case nodes.BinOp():
                 return self.binop(instr, args[0], args[1])
-            case nodes.UnOp(op="not"):
+            case nodes.UnOp(op=Op.NOT):
                 return Expr(f"not {parens(args[0], CMP).text}", NOT, args[0].events)
             case nodes.UnOp(operand=a):
                 inner = args[0].ring or args[0] if isinstance(a.type, Int) else args[0]
@@ -231,11 +231,11 @@ class Printer:
             else None
         )
         if isinstance(t, Int):
-            if op == "div":
+            if op is Op.DIV:
                 if divisor not in (None, 0, -1):  # Python's // is floor division; no wrap possible
                     return binary("//", MUL, a, b)
                 return call(self.need("floor_div_i32"), [a, b])
-            if op == "mod":
+            if op is Op.MOD:
                 if divisor not in (None, 0):  # Python's % is floor modulo (sign of the divisor)
                     return binary("%", MUL, a, b)
                 return call(self.need("floor_mod_i32"), [a, b])
@@ -247,7 +247,7 @@ class Printer:
         assert isinstance(t, Float)  # the arithmetic of the other types returned above
         if divisor is not None:  # the divisor as the generated code holds it, rounded once
             divisor = float_const(divisor, t.bits, self.exact)
-        if op == "div" and divisor in (None, 0):  # Python raises on a zero divisor; IEEE does not
+        if op is Op.DIV and divisor in (None, 0):  # Python raises on a zero divisor; IEEE does not
             result = call(self.need("float_div"), [a, b])
         else:
             symbol, prec = ARITH[op]
@@ -259,13 +259,13 @@ class Printer:
         left, right = instr.left, instr.right
         if isinstance(left, nodes.Const) and isinstance(right, nodes.Const):
             equal = left.value == right.value
-            return Expr(str(equal if instr.op == "eq" else not equal), ATOM)
+            return Expr(str(equal if instr.op is Op.EQ else not equal), ATOM)
         if isinstance(left, nodes.Const):
             value, other = left.value, b
         else:
             assert isinstance(right, nodes.Const)  # the caller checked that one operand is
             value, other = right.value, a
-        keep = bool(value) == (instr.op == "eq")
+        keep = bool(value) == (instr.op is Op.EQ)
         return other if keep else Expr(f"not {parens(other, CMP).text}", NOT, other.events)
 
     def cast(self, source, dest, a: Expr) -> Expr:
@@ -283,24 +283,24 @@ class Printer:
         func, t = instr.func, instr.args[0].type
         bits = t.bits if isinstance(t, Float) else 64
         match func:
-            case _ if func in TRANSCENDENTAL:
-                name = func + "f" if self.exact and bits == 32 else func
+            case _ if func in PORTABLE:
+                name = func.value + ("f" if self.exact and bits == 32 else "")
                 return call(self.need(name), args)
-            case "sqrt":
+            case Builtin.SQRT:
                 return self.rounded(call(self.need("sqrt"), args), t)
-            case "abs":  # abs(I32_MIN) wraps to I32_MIN
+            case Builtin.ABS:  # abs(I32_MIN) wraps to I32_MIN
                 return self.wrap(call("abs", args)) if isinstance(t, Int) else call("abs", args)
-            case "floor":
+            case Builtin.FLOOR:
                 return call(self.need("floor"), args)
-            case "min" | "max":
-                return call(func, args)
-            case "clamp":
+            case Builtin.MIN | Builtin.MAX:
+                return call(func.value, args)
+            case Builtin.CLAMP:
                 return call("min", [call("max", args[:2]), args[2]])
-            case "is_nan":
+            case Builtin.IS_NAN:
                 return call(self.need("isnan"), args)
-            case "is_finite":
+            case Builtin.IS_FINITE:
                 return call(self.need("isfinite"), args)
-            case "len":
+            case Builtin.LEN:
                 return call("len", args)
         raise AssertionError(func)
 
@@ -308,10 +308,4 @@ class Printer:
 def float_const(value, bits: int, exact: bool) -> float:
     """A constant rounded once from its exact value: to binary32 for F32 under --exact, else to
     binary64 (the default mode computes F32 in binary64)."""
-    exact_value = Fraction(value)
-    if exact and bits == 32:
-        return round_binary32(exact_value)
-    try:
-        return round_binary64(exact_value)
-    except OverflowError:  # beyond the binary64 range: IEEE rounds to infinity
-        return math.inf if exact_value > 0 else -math.inf
+    return constant_value(nodes.Const(value, Float(32) if exact and bits == 32 else F64))

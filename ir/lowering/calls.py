@@ -222,7 +222,8 @@ class CallLowering(LoweringHost):
         return values, result
 
     def builtin(self, e: ast.Call, hint: Type | None) -> nodes.Operand:
-        arity = builtins.ARITY[e.func]
+        func = builtins.Builtin(e.func)
+        arity = builtins.ARITY[func]
         if len(e.args) != arity or any(a.name is not None for a in e.args):
             self.error(
                 "E0204",
@@ -233,11 +234,11 @@ class CallLowering(LoweringHost):
             for a in e.args:
                 self.expr(a.value, None)
             return nodes.Const(0, ERROR)
-        if e.func == "len":
+        if func is builtins.Builtin.LEN:
             return self.length(e.args[0].value)
         exprs = [a.value for a in e.args]
         values: list[nodes.Operand | None] = [None] * arity
-        same = e.func in builtins.SAME_UNIT
+        same = func in builtins.SAME_UNIT
         first_typed = next((i for i, x in enumerate(exprs) if not self.is_open(x)), None)
         if same and first_typed is not None:
             values[first_typed] = self.expr(exprs[first_typed], hint)
@@ -246,8 +247,8 @@ class CallLowering(LoweringHost):
                 if values[i] is None:
                     values[i] = self.expr(x, partner)
         else:
-            arg_hint = precision_only(hint) if e.func not in ("is_nan", "is_finite") else None
-            if isinstance(arg_hint, Int) and e.func in builtins.FLOAT_ONLY:
+            arg_hint = precision_only(hint) if builtins.BUILTINS[func].open else None
+            if isinstance(arg_hint, Int) and func in builtins.FLOAT_ONLY:
                 arg_hint = Float(
                     32
                 )  # an I32 context cannot make sqrt(4) integral: that is a type error later
@@ -281,11 +282,11 @@ class CallLowering(LoweringHost):
             ]
             self.error(code, message, span, *declared, *notes)
 
-        result = builtins.result_type(e.func, args, e.span, report, unit_check)
+        result = builtins.result_type(func, args, e.span, report, unit_check)
         if isinstance(result, Error):
             return nodes.Const(0, ERROR)
         dest = self.temp(result)
-        self.emit(nodes.Call(dest, e.func, tuple(values), e.span))
+        self.emit(nodes.Call(dest, func, tuple(values), e.span))
         return dest
 
     def length(self, e: ast.Expr) -> nodes.Operand:
@@ -294,7 +295,7 @@ class CallLowering(LoweringHost):
             return nodes.Const(pool.type.size, I32)
         if pool is not None and isinstance(pool.type, List):
             dest = self.temp(I32)
-            self.emit(nodes.Call(dest, "len", (pool,), e.span))
+            self.emit(nodes.Call(dest, builtins.Builtin.LEN, (pool,), e.span))
             return dest
         if pool is not None or not isinstance(e, (ast.Name, ast.Member)):
             self.error("E0203", "len() takes a POOL", e.span)

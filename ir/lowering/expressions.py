@@ -16,6 +16,7 @@ from aerolang.ir.lowering.literals import (
 )
 from aerolang.ir.lowering.symbols import Symbol
 from aerolang.ir.numbers import literal_value
+from aerolang.ir.ops import Builtin, Op
 from aerolang.ir.semantics import I32_MAX, I32_MIN
 from aerolang.ir.types import BOOL, ERROR, I32, Bool, Enum, Error, Float, Int, List, Pool, Type
 from aerolang.ir.units import ONE, format_unit
@@ -234,7 +235,7 @@ class ExpressionLowering(LoweringHost):
                 self.error("E0203", f"NOT takes a BOOL, but this is {x.type}", e.operand.span)
                 return nodes.Const(False, BOOL)
             dest = self.temp(BOOL)
-            self.emit(nodes.UnOp(dest, "not", x, e.span))
+            self.emit(nodes.UnOp(dest, Op.NOT, x, e.span))
             return dest
         if isinstance(e.operand, ast.Number):  # a negative literal stays a literal
             c = self.number(e.operand, hint, negated=True)
@@ -250,14 +251,14 @@ class ExpressionLowering(LoweringHost):
             self.error("E0203", f"'-' takes a number, but this is {x.type}", e.operand.span)
             return nodes.Const(0, ERROR)
         dest = self.temp(x.type)
-        self.emit(nodes.UnOp(dest, "neg", x, e.span))
+        self.emit(nodes.UnOp(dest, Op.NEG, x, e.span))
         return dest
 
     def logical(self, e: ast.Binary) -> nodes.Operand:
         left = self.condition_operand(e.left, e.op)
         right_block, right = self.sub_block(lambda: self.condition_operand(e.right, e.op))
         dest = self.temp(BOOL)
-        self.emit(nodes.Logical(dest, e.op.lower(), left, right_block, right, e.span))
+        self.emit(nodes.Logical(dest, Op(e.op.lower()), left, right_block, right, e.span))
         return dest
 
     def condition_operand(self, e: ast.Expr, op: str) -> nodes.Operand:
@@ -407,16 +408,16 @@ class ExpressionLowering(LoweringHost):
         t = base.type
         if isinstance(t, Float) and r.denominator == 2:
             root = self.temp(Float(t.bits, t.unit ** Fraction(1, 2)))
-            self.emit(nodes.Call(root, "sqrt", (base,), span))
+            self.emit(nodes.Call(root, Builtin.SQRT, (base,), span))
             return self.expand_power(root, Fraction(r.numerator), span)
         if isinstance(t, Float) and r.denominator != 1:
             self.require_dimensionless_for_pow(t, span)
             log = self.temp(Float(t.bits))
-            self.emit(nodes.Call(log, "log", (base,), span))
+            self.emit(nodes.Call(log, Builtin.LOG, (base,), span))
             scaled = self.temp(Float(t.bits))
-            self.emit(nodes.BinOp(scaled, "mul", log, nodes.Const(r, Float(t.bits)), span))
+            self.emit(nodes.BinOp(scaled, Op.MUL, log, nodes.Const(r, Float(t.bits)), span))
             dest = self.temp(Float(t.bits, t.unit**r))
-            self.emit(nodes.Call(dest, "exp", (scaled,), span))
+            self.emit(nodes.Call(dest, Builtin.EXP, (scaled,), span))
             return dest
         n = abs(int(r))
         if n == 0:
@@ -424,7 +425,7 @@ class ExpressionLowering(LoweringHost):
         acc = self.integer_power(base, n, span)
         if r < 0:
             dest = self.temp(Float(t.bits, ONE / acc.type.unit))
-            self.emit(nodes.BinOp(dest, "div", nodes.Const(1, Float(t.bits)), acc, span))
+            self.emit(nodes.BinOp(dest, Op.DIV, nodes.Const(1, Float(t.bits)), acc, span))
             acc = dest
         return acc
 
@@ -442,7 +443,7 @@ class ExpressionLowering(LoweringHost):
     def multiply(self, a: nodes.Operand, b: nodes.Operand, span: Span) -> nodes.Temp:
         t = Float(a.type.bits, a.type.unit * b.type.unit) if isinstance(a.type, Float) else I32
         dest = self.temp(t)
-        self.emit(nodes.BinOp(dest, "mul", a, b, span))
+        self.emit(nodes.BinOp(dest, Op.MUL, a, b, span))
         return dest
 
     def require_dimensionless_for_pow(self, t: Float, span: Span) -> None:

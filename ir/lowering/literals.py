@@ -3,12 +3,11 @@ context, and the hint a context gives (docs/language.md, "Types and literals")."
 
 from aerolang.frontend import ast
 from aerolang.ir import builtins
+from aerolang.ir.ops import FROM_SOURCE
 from aerolang.ir.types import Bool, Error, Float, Int, Type
 
-ARITH = {"+": "add", "-": "sub", "*": "mul", "/": "div", "%": "mod"}
-COMPARE = {"<": "lt", "<=": "le", ">": "gt", ">=": "ge", "==": "eq", "!=": "ne"}
-# Calls whose result type does not follow their (literal) arguments' precision.
-NOT_OPEN_CALLS = {"is_nan", "is_finite", "len"}
+ARITH = {text: op for text, op in FROM_SOURCE.items() if op.is_arithmetic}
+COMPARE = {text: op for text, op in FROM_SOURCE.items() if op.is_comparison}
 
 
 class OpenLiterals:
@@ -36,7 +35,7 @@ class OpenLiterals:
             case ast.Power(base=b):
                 return self(b)
             case ast.Call(receiver=None, func=f, args=args) if (
-                f in builtins.ARITY and f not in NOT_OPEN_CALLS
+                f in builtins.ARITY and builtins.BUILTINS[builtins.Builtin(f)].open
             ):
                 return all(a.name is None and self(a.value) for a in args)
         return False

@@ -8,6 +8,8 @@ import math
 from dataclasses import dataclass
 
 from aerolang.ir import nodes
+from aerolang.ir.builtins import BUILTINS
+from aerolang.ir.ops import Op
 from aerolang.ir.passes.embedded import embedded_reach
 from aerolang.ir.semantics import I32_MAX, I32_MIN
 from aerolang.ir.types import Int, Pool
@@ -33,6 +35,10 @@ class Interval:
 
     def join(self, o):
         return Interval(min(self.lo, o.lo), max(self.hi, o.hi))
+
+    @property
+    def bounds(self) -> tuple[int, int]:
+        return self.lo, self.hi
 
 
 I32_RANGE = Interval(I32_MIN, I32_MAX)
@@ -197,39 +203,30 @@ class IndexRanges:
 
     def of_instr(self, instr: nodes.Instr, depth: int) -> Interval | None:
         match instr:
-            case nodes.BinOp(op="mod", right=right):
+            case nodes.BinOp(op=Op.MOD, right=right):
                 r = self.of(right, depth)
                 if r is not None and r.lo == r.hi and r.lo > 0:
                     return Interval(0, r.lo - 1)  # floor modulo by a positive constant
                 return None
-            case nodes.BinOp(op=op, left=a, right=b) if op in ("add", "sub", "mul"):
+            case nodes.BinOp(op=op, left=a, right=b) if op in (Op.ADD, Op.SUB, Op.MUL):
                 x, y = self.of(a, depth), self.of(b, depth)
                 if x is None or y is None:
                     return None
-                r = {"add": x + y, "sub": x - y, "mul": x * y}[op]
+                r = {Op.ADD: x + y, Op.SUB: x - y, Op.MUL: x * y}[op]
                 return r if -(2**31) <= r.lo and r.hi < 2**31 else None  # no wrap-around
             case nodes.Cast(dest=d, operand=nodes.Temp(id=t)) if isinstance(
                 d.type, Int
             ) and isinstance(self.defs.get(t), nodes.Lookup):
                 return self.of_table_index(self.tables[self.defs[t].table])
-            case nodes.Call(func="clamp", args=(x, lo, hi)) if isinstance(x.type, Int):
-                # clamp(x, lo, hi) is min(max(x, lo), hi) (docs/language.md): the max rule, then
-                # the min rule; each bound of the result is the same function of the operands'
-                # bounds on that side. An unknown operand is still an I32.
-                known, low, high = self.of(x, depth), self.of(lo, depth), self.of(hi, depth)
-                if low is None and high is None:
+            case nodes.Call(func=func, args=args) if BUILTINS[
+                func
+            ].bounds is not None and isinstance(args[0].type, Int):
+                # the function's bounds fact (ir/builtins.py); an unknown operand is still an I32
+                known = [self.of(a, depth) for a in args]
+                if all(k is None for k in known):
                     return None
-                known, low, high = known or I32_RANGE, low or I32_RANGE, high or I32_RANGE
-                return Interval(
-                    min(max(known.lo, low.lo), high.lo), min(max(known.hi, low.hi), high.hi)
-                )
-            case nodes.Call(func="min" | "max" as f, args=(a, b)) if isinstance(a.type, Int):
-                x, y = self.of(a, depth), self.of(b, depth)
-                if x is None and y is None:
-                    return None
-                x, y = x or I32_RANGE, y or I32_RANGE  # an unknown I32 is still an I32
-                pick = min if f == "min" else max
-                return Interval(pick(x.lo, y.lo), pick(x.hi, y.hi))
+                lo, hi = BUILTINS[func].bounds(*((k or I32_RANGE).bounds for k in known))
+                return Interval(lo, hi)
         return None
 
     @staticmethod

@@ -5,7 +5,7 @@ for all that embedded code can reach: the PROCs of sub-instances it calls, howev
 contains."""
 
 from aerolang.ir import nodes
-from aerolang.ir.passes.consteval import NotConstant, evaluate_block
+from aerolang.ir.consteval import NotConstant, evaluate_block
 from aerolang.ir.types import List
 from aerolang.ir.walk import bodies, instructions
 
