@@ -160,7 +160,7 @@ class AstBuilder:
     def scalar_type(self, span, kind, unit):
         if unit is not None and kind.value in ("I32", "BOOL"):
             raise SyntaxProblem(
-                "E0001",
+                "E0203",
                 f"{kind.value} carries no unit",
                 span,
                 f"{kind.value} is dimensionless; use F32@unit or F64@unit for a quantity",
@@ -346,7 +346,7 @@ class AstBuilder:
         if func.value in ("F32", "F64", "I32", "BOOL"):
             # Where a name may also stand, the lexer reads `F64(` as a name and a call.
             if args is None or len(args) != 1 or args[0].name is not None:
-                raise SyntaxProblem("E0001", f"{func.value}(...) converts exactly one value", span)
+                raise SyntaxProblem("E0204", f"{func.value}(...) converts exactly one value", span)
             return ast.Cast(func.value, args[0].value, span)
         return ast.Call(None, _ident(func), func.span, args or (), span)
 

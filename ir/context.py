@@ -181,14 +181,26 @@ class ModuleContext:
             return None
         return value.value
 
-    def evaluate(self, e: ast.Expr, hint: Type | None, quiet: bool = False) -> nodes.Const | None:
-        """Evaluate a constant expression, or None (after a diagnostic unless `quiet`)."""
+    def evaluate(
+        self,
+        e: ast.Expr,
+        hint: Type | None,
+        quiet: bool = False,
+        component: "ComponentInfo | None" = None,
+        needed: str = "E0206",
+        what: str = "a constant expression",
+        why: str = "",
+    ) -> nodes.Const | None:
+        """Evaluate a constant expression, or None (after a diagnostic unless `quiet`). Inside a
+        component its fields are seen, to be refused with `needed` (E0206, a constant is
+        needed; E0302 in a LOOP period) rather than reported as undefined names."""
         from aerolang.ir.consteval import NotConstant, evaluate_block
         from aerolang.ir.lowering import BodyLowerer
 
         diags = Diagnostics() if quiet else self.diags
         errors_before = len(diags.items)
-        lowerer = BodyLowerer(self if not quiet else _with_diags(self, diags), None, "const")
+        lowerer = BodyLowerer(self if not quiet else _with_diags(self, diags), component, "const")
+        lowerer.constant_code, lowerer.constant_what, lowerer.constant_why = needed, what, why
         value = lowerer.expr(e, hint)
         if len(diags.items) > errors_before or value.type is ERROR:
             return None
@@ -196,7 +208,7 @@ class ModuleContext:
             return evaluate_block(lowerer.blocks[0], value, self.const_values())
         except NotConstant as err:
             if not quiet:
-                self.diags.error("E0200", f"this is not a constant expression: {err}", e.span)
+                self.diags.error(needed, f"{what} must be a constant: {err}", e.span)
             return None
 
     def const_values(self) -> dict[str, nodes.Const]:

@@ -125,12 +125,24 @@ def _const(m: ModuleContext, decl: ast.ConstDecl) -> None:
 
 
 def _initial_value(
-    m: ModuleContext, e: ast.Expr, t: Type, what: str, written: str, type_span
+    m: ModuleContext,
+    e: ast.Expr,
+    t: Type,
+    what: str,
+    written: str,
+    type_span,
+    component: ComponentInfo | None = None,
 ) -> nodes.Const | None:
     """A constant initial value of type t: evaluated, checked, rounded to nothing yet."""
     if isinstance(t, Error):
         return None
-    value = m.evaluate(e, t)
+    value = m.evaluate(
+        e,
+        t,
+        component=component,
+        what=f"the value of {what}",
+        why="initial values and PARAM defaults are fixed when the program is compiled",
+    )
     if value is None:
         return None
     BodyLowerer(m, None, "const").check_assignable(
@@ -206,7 +218,7 @@ def _signature(m: ModuleContext, info: ComponentInfo, p: ast.ProcDecl) -> ProcSi
 
 
 def _component(m: ModuleContext, info: ComponentInfo) -> nodes.Component:
-    fields = tuple(f for f in (_field(m, fi) for fi in info.fields.values()) if f is not None)
+    fields = tuple(f for f in (_field(m, fi, info) for fi in info.fields.values()) if f is not None)
     instances = tuple(
         i for i in (_instance(m, decl) for _, decl in info.instances.values()) if i is not None
     )
@@ -252,7 +264,7 @@ def _component_clauses(m: ModuleContext, info: ComponentInfo) -> tuple[nodes.Cla
     return tuple(clauses)
 
 
-def _field(m: ModuleContext, fi: FieldInfo) -> nodes.Field | None:
+def _field(m: ModuleContext, fi: FieldInfo, info: ComponentInfo) -> nodes.Field | None:
     decl = fi.decl
     t = fi.type
     written = fi.symbol.written
@@ -264,13 +276,13 @@ def _field(m: ModuleContext, fi: FieldInfo) -> nodes.Field | None:
     what = f"{decl.kind} '{decl.name}'"
     if isinstance(t, Pool):
         init = _initial_value(
-            m, decl.init, t.element, f"the elements of {what}", written, decl.type.span
+            m, decl.init, t.element, f"the elements of {what}", written, decl.type.span, info
         )
         return nodes.Field(decl.kind, decl.name, t, written, init, decl.span)
     if isinstance(t, List):
         m.diags.error("E0203", "a LIST starts empty; it takes no initial value", decl.init.span)
         return nodes.Field(decl.kind, decl.name, t, written, None, decl.span)
-    init = _initial_value(m, decl.init, t, what, written, decl.type.span)
+    init = _initial_value(m, decl.init, t, what, written, decl.type.span, info)
     return nodes.Field(decl.kind, decl.name, t, written, init, decl.span)
 
 
@@ -304,7 +316,14 @@ def _proc(m: ModuleContext, info: ComponentInfo, p: ast.ProcDecl) -> nodes.Proc:
 
 
 def _loop(m: ModuleContext, info: ComponentInfo, loop: ast.LoopDecl):
-    period = m.evaluate(loop.period, None)
+    period = m.evaluate(
+        loop.period,
+        None,
+        component=info,
+        needed="E0302",
+        what="a LOOP period",
+        why="the schedule (base tick and rate groups) is fixed at compile time",
+    )
     seconds = None
     if period is not None:
         from aerolang.ir.passes.rates import period_seconds

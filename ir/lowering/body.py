@@ -53,6 +53,9 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules, ContractLowerin
         ] = []  # (path, component, proc, span)
         self.is_open = OpenLiterals()
         self.loop_depth = 0  # FOR and WHILE bodies around the statement (for BREAK)
+        # In "const" mode: the code and the words for a name that is not a constant (E0206).
+        self.constant_code, self.constant_what = "E0206", "a constant expression"
+        self.constant_why = ""  # why it must be one, for the note
 
     # --- plumbing ---------------------------------------------------------------------------
 

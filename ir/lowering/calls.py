@@ -27,11 +27,20 @@ class CallLowering(LoweringHost):
                 )
             return self.builtin(e, hint)
         if self.mode == "const":
-            self.error(
-                "E0200",
-                f"'{e.func}' is not a built-in function; constant expressions cannot call PROCs",
-                e.func_span,
-            )
+            if self.component is not None and e.func in self.component.procs:
+                self.error(
+                    self.constant_code,
+                    f"'{e.func}' is a PROC, but {self.constant_what} must be a constant",
+                    e.func_span,
+                    help_("constant expressions may call built-in functions only"),
+                )
+            else:
+                self.error(
+                    "E0200",
+                    f"'{e.func}' is not a built-in function; constant expressions cannot call "
+                    "PROCs",
+                    e.func_span,
+                )
             return None
         if e.receiver is None and self.component is not None and e.func in self.component.tables:
             return self.table_call(e, want_value)

@@ -158,10 +158,13 @@ class ExpressionLowering(LoweringHost):
             )
             return None, None
         if self.mode == "const" and sym.kind != "const":
+            kind = sym.operand.kind if isinstance(sym.operand, nodes.FieldRef) else sym.kind
             self.error(
-                "E0200",
-                f"'{e.name}' is not a constant",
+                self.constant_code,
+                f"'{e.name}' is a {kind}, but {self.constant_what} must be a constant",
                 e.span,
+                note(f"'{e.name}' is declared here", sym.span),
+                *([note(self.constant_why)] if self.constant_why else []),
                 help_("constant expressions may use literals, CONSTs and built-in functions only"),
             )
             return None, None

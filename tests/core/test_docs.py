@@ -6,38 +6,35 @@ from pathlib import Path
 import pytest
 
 from aerolang.compiler import compile_source
+from aerolang.diagnostic_codes import CODES, RAISED
 from aerolang.diagnostics import render_text
 
 ROOT = Path(__file__).resolve().parents[2]
 DOC = (ROOT / "docs" / "language.md").read_text(encoding="utf-8")
-SECTIONS = dict(re.findall(r"^### (E\d{4}):.*?\n(.*?)(?=^### |\Z)", DOC, flags=re.M | re.S))
-CODES = (
-    set(
-        re.findall(
-            r"^\| (E\d{4}) \|",
-            (ROOT.parent / "shared" / "LANGUAGE.md").read_text(encoding="utf-8"),
-            flags=re.M,
-        )
-    )
-    if (ROOT.parent / "shared" / "LANGUAGE.md").exists()
-    else set()
-)
+HEADINGS = dict(re.findall(r"^### ([EW]\d{4}): (.*)$", DOC, flags=re.M))
+SECTIONS = dict(re.findall(r"^### ([EW]\d{4}):.*?\n(.*?)(?=^### |^## |\Z)", DOC, flags=re.M | re.S))
 
 
 def test_every_code_is_documented():
-    from test_diagnostic_codes import SECTION_10_CODES
+    """Every code the compiler reports has a section with its meaning as the registry gives it
+    (planned codes get theirs with their feature); the table lists every registered code."""
+    missing = RAISED - set(SECTIONS)
+    assert not missing, f"docs/language.md has no section for {sorted(missing)}"
+    unknown = set(SECTIONS) - set(CODES)
+    assert not unknown, f"docs/language.md documents unregistered codes {sorted(unknown)}"
+    wrong = {c: h for c, h in HEADINGS.items() if h != CODES[c].meaning}
+    assert not wrong, f"headings differ from the registry's meanings: {wrong}"
+    for code in RAISED - {"E0002"}:  # E0002 needs bytes, not an example program
+        assert "```aero\n" in SECTIONS[code], f"the section of {code} has no example"
 
-    assert set(SECTIONS) == SECTION_10_CODES
-    if CODES:
-        assert CODES == SECTION_10_CODES
 
-
-@pytest.mark.parametrize("code", sorted(set(SECTIONS) - {"E0002"}))
+@pytest.mark.parametrize("code", sorted(c for c in SECTIONS if "```aero\n" in SECTIONS[c]))
 def test_documented_example_gives_its_code(code):
     (program,) = re.findall(r"```aero\n(.*?)```", SECTIONS[code], flags=re.S)
     target = "c" if "--target c" in SECTIONS[code] else None
     result = compile_source(program.encode(), f"{code}.aero", target)
-    assert {d.code for d in result.diagnostics.items if d.severity == "error"} == {code}
+    severity = CODES[code].severity
+    assert {d.code for d in result.diagnostics.items if d.severity == severity} == {code}
 
 
 def rendered(code: str, program: str) -> str:

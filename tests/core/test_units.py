@@ -7,7 +7,7 @@ from aerolang.ir.magnitude import Magnitude
 from aerolang.ir.unit_resolve import UnitScope
 from aerolang.ir.unit_table import builtin_unit
 from aerolang.ir.units import BASE_SYMBOLS, ONE, Unit, format_unit
-from hypothesis import given
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from aerolang.diagnostics import Diagnostics
@@ -27,6 +27,7 @@ def units(draw):
 
 
 @given(units(), units(), units())
+@settings(suppress_health_check=[HealthCheck.too_slow])  # factoring random scales, on a busy CI
 def test_group_laws(a, b, c):
     assert (a * b) * c == a * (b * c)
     assert a * b == b * a
