@@ -49,7 +49,8 @@ _OUT_OF_RANGE = 400
 # A constant's value while it is computed: exact (Fraction, int, bool), wide (Decimal, past the
 # size bound), or binary64 (float: inf, NaN, and the results of the portable functions).
 Exact = Fraction | int | bool | float | Decimal
-Value = float | int | bool | list
+Scalar = float | int | bool  # a run-time value of F32/F64, I32, BOOL
+Value = Scalar | list  # a POOL or LIST is a list of scalars
 
 
 # --- I32 (wrap-around modulo 2^32; floor division and modulo) ---------------------------------
@@ -142,7 +143,7 @@ def _wide(x: Exact) -> Decimal:
     return _WIDE.plus(Decimal(x))
 
 
-def round_to(value: Exact, t: Type) -> Value:
+def round_to(value: Exact, t: Type) -> Scalar:
     """A number as a value of scalar type t: an exact value or a binary64 one rounded once (to
     binary32 for F32, never through binary64)."""
     value = settle(value)
@@ -395,11 +396,18 @@ def evaluate(instr: Computation, value: Callable[[nodes.Operand], Exact], exact:
 
 # --- constants as run-time values ---------------------------------------------------------------
 @lru_cache(maxsize=65536)
-def _constant_value(value: Fraction | int | bool, t: Type) -> Value:
+def _constant_value(value: Fraction | int | bool, t: Type) -> Scalar:
     return round_to(value, t)
 
 
-def constant_value(c: nodes.Const) -> Value:
+def float_value(c: nodes.Const) -> float:
+    """The run-time value of a float constant."""
+    value = constant_value(c)
+    assert isinstance(value, float), c
+    return value
+
+
+def constant_value(c: nodes.Const) -> Scalar:
     """The run-time value of a constant: rounded once from its exact value (cached: rounding a
     Fraction exactly is slow, and programs repeat their constants; a float is not cached, as
     -0.0 and 0.0 would share an entry)."""

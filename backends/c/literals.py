@@ -3,7 +3,7 @@
 import math
 
 from aerolang.ir import nodes
-from aerolang.ir.semantics import constant_value
+from aerolang.ir.semantics import float_value
 from aerolang.ir.types import Bool, Enum, Float, Int, Pool, Type
 
 
@@ -77,7 +77,7 @@ def const_literal(c: nodes.Const) -> str:
     if isinstance(t, Int):
         return int_literal(int(c.value))
     if isinstance(t, Float):
-        return float_literal(constant_value(c), t.bits)
+        return float_literal(float_value(c), t.bits)
     if isinstance(t, Enum):
         return enum_constant(t, int(c.value))
     raise ValueError(f"the C backend has no constant of type {t}")

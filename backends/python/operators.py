@@ -11,7 +11,7 @@ from aerolang.ir import nodes
 from aerolang.ir.builtins import PORTABLE
 from aerolang.ir.magnitude import Magnitude
 from aerolang.ir.ops import Builtin, Op
-from aerolang.ir.semantics import constant_value
+from aerolang.ir.semantics import float_value
 from aerolang.ir.types import F64, Bool, Enum, Float, Int, Pool
 
 # Python precedence, loosest first.
@@ -308,4 +308,4 @@ class Printer:
 def float_const(value, bits: int, exact: bool) -> float:
     """A constant rounded once from its exact value: to binary32 for F32 under --exact, else to
     binary64 (the default mode computes F32 in binary64)."""
-    return constant_value(nodes.Const(value, Float(32) if exact and bits == 32 else F64))
+    return float_value(nodes.Const(value, Float(32) if exact and bits == 32 else F64))
