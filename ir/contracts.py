@@ -19,6 +19,7 @@ backends and the clauses generate no code.
 from dataclasses import replace
 
 from aerolang.ir import nodes
+from aerolang.ir.ops import Op
 from aerolang.ir.types import BOOL, I32, Pool
 from aerolang.ir.walk import instructions
 
@@ -177,7 +178,7 @@ def _check(c: nodes.Clause, temps: _Temps) -> list:
         nodes.If(
             (
                 nodes.Branch(
-                    nodes.Block((*block.body, nodes.UnOp(negated, "not", cond, c.span))),
+                    nodes.Block((*block.body, nodes.UnOp(negated, Op.NOT, cond, c.span))),
                     negated,
                     nodes.Block((fail,)),
                     c.span,
@@ -229,7 +230,7 @@ def _fresh(block: nodes.Block, cond, temps: _Temps, span):
                 size = i.pool.type.size
                 low, high, ok = temps.temp(BOOL), temps.temp(BOOL), temps.temp(BOOL)
                 safe = temps.temp(I32)
-                test = nodes.BinOp(high, "lt", i.index, nodes.Const(size, I32), i.span)
+                test = nodes.BinOp(high, Op.LT, i.index, nodes.Const(size, I32), i.span)
                 clamped = nodes.Call(
                     safe,
                     "clamp",
@@ -241,9 +242,9 @@ def _fresh(block: nodes.Block, cond, temps: _Temps, span):
                 inner = nodes.Block((clamped, replace(i, index=safe), *rest))
                 return [
                     *instrs[:k],
-                    nodes.BinOp(low, "ge", i.index, nodes.Const(0, I32), i.span),
-                    nodes.Logical(ok, "and", low, nodes.Block((test,)), high, i.span),
-                    nodes.Logical(both, "and", ok, inner, value, span),
+                    nodes.BinOp(low, Op.GE, i.index, nodes.Const(0, I32), i.span),
+                    nodes.Logical(ok, Op.AND, low, nodes.Block((test,)), high, i.span),
+                    nodes.Logical(both, Op.AND, ok, inner, value, span),
                 ], both
         return list(instrs), final
 

@@ -26,6 +26,7 @@ from typing import Any, TypeGuard
 from aerolang.ir import nodes
 from aerolang.ir.floats import round_binary32, round_binary64
 from aerolang.ir.magnitude import PI, Magnitude
+from aerolang.ir.ops import Op
 from aerolang.ir.types import Bool, Enum, Float, Int, List, Pool, Type
 from aerolang.ir.units import BASE_SYMBOLS, Unit, format_dimension, format_unit
 
@@ -153,7 +154,7 @@ _BOUNDING = {
     "ENSURE": ("OUTPUT", "STATE"),
     "INVARIANT": ("OUTPUT", "STATE", "PARAM"),
 }
-_FLIPPED = {"lt": "gt", "le": "ge", "gt": "lt", "ge": "le", "eq": "eq"}
+_FLIPPED = {Op.LT: Op.GT, Op.LE: Op.GE, Op.GT: Op.LT, Op.GE: Op.LE, Op.EQ: Op.EQ}
 
 
 def clause_bounds(comp: nodes.Component, consts: dict[str, nodes.Const]) -> dict[str, Json]:
@@ -179,14 +180,14 @@ def clause_bounds(comp: nodes.Component, consts: dict[str, nodes.Const]) -> dict
                 continue
             number = _value(value, f.type)
             entry = found.setdefault(name, {"min": None, "max": None})
-            if op in ("ge", "gt", "eq"):
-                entry["min"] = _tighter(entry["min"], number, op != "gt", label, lower=True)
-            if op in ("le", "lt", "eq"):
-                entry["max"] = _tighter(entry["max"], number, op != "lt", label, lower=False)
+            if op in (Op.GE, Op.GT, Op.EQ):
+                entry["min"] = _tighter(entry["min"], number, op is not Op.GT, label, lower=True)
+            if op in (Op.LE, Op.LT, Op.EQ):
+                entry["max"] = _tighter(entry["max"], number, op is not Op.LT, label, lower=False)
     return found
 
 
-def _comparisons(block: nodes.Block, condition, consts) -> list[tuple[str, str, Any]]:
+def _comparisons(block: nodes.Block, condition, consts) -> list[tuple[str, Op, Any]]:
     """(field, op, constant) with the field on the left, for a condition that is a comparison or
     an AND of them; [] when any part is something else."""
     made = {
@@ -195,7 +196,7 @@ def _comparisons(block: nodes.Block, condition, consts) -> list[tuple[str, str, 
     if not isinstance(condition, nodes.Temp) or condition.id not in made:
         return []
     instr = made[condition.id]
-    if isinstance(instr, nodes.Logical) and instr.op == "and":
+    if isinstance(instr, nodes.Logical) and instr.op is Op.AND:
         left = _comparisons(block, instr.left, consts)
         right = _comparisons(instr.right_block, instr.right, consts)
         return left + right if left and right else []

@@ -8,7 +8,7 @@ from fractions import Fraction
 from typing import NoReturn
 
 from aerolang.ir import nodes
-from aerolang.ir.ops import Op
+from aerolang.ir.ops import Builtin, Op
 from aerolang.ir.semantics import I32_MAX, I32_MIN
 from aerolang.ir.types import Bool, Enum, Error, Float, Int, List, Pool, Type
 
@@ -141,6 +141,11 @@ class _Verifier:
             op = getattr(instr, field, None)
             if op is not None:
                 self.operand(instr, op, locals_, temps)
+        # the operation is a member of the IR's vocabulary (ir/ops.py), never a bare string
+        if isinstance(instr, (nodes.BinOp, nodes.UnOp, nodes.Logical)) and type(instr.op) is not Op:
+            self.fail(instr, f"operation {instr.op!r} is not an Op")
+        if isinstance(instr, nodes.Call) and type(instr.func) is not Builtin:
+            self.fail(instr, f"function {instr.func!r} is not a Builtin")
         match instr:
             case nodes.BinOp(dest=d, op=op, left=a, right=b):
                 self.operand(instr, b, locals_, temps)
