@@ -133,8 +133,7 @@ def check_in_fresh_process(tmp_path: Path, source: str) -> subprocess.CompletedP
     [
         "CONST X: F64 = 1.0000001 ^ 100000000",
         "CONST X: F64 = 2.0 ^ 2147483647",
-        "CONST X: F64@m^1000000 = 1.0[ft^1000000] TO m^1000000",
-        "UNIT big = 1e300*m\nCONST X: F64@m^1000 = 1.0[big^1000] TO m^1000",
+        "CONST X: F64 = (1.0[ft^300] TO m^300) / 1.0[m^300]",
         "CONST X: I32 = 3 ^ 2147483647",
     ],
 )
@@ -142,6 +141,19 @@ def test_huge_constants_are_evaluated_in_bounded_time_and_memory(tmp_path, const
     done = check_in_fresh_process(tmp_path, f"MODULE m\n{const}\n")
     assert done.returncode == 0, done.stderr
     assert "const @X" in done.stdout
+
+
+@pytest.mark.parametrize(
+    "const",
+    [
+        "CONST X: F64@m^1000000 = 1.0[ft^1000000] TO m^1000000",
+        "UNIT big = 1e300*m\nCONST X: F64@m^1000 = 1.0[big^1000] TO m^1000",
+    ],
+)
+def test_unit_scales_beyond_the_documented_range_are_refused_at_once(tmp_path, const):
+    done = check_in_fresh_process(tmp_path, f"MODULE m\n{const}\n")
+    assert done.returncode == 1
+    assert "error[E0107]" in done.stderr
 
 
 def const_value(source: str):
@@ -172,15 +184,14 @@ def test_wide_evaluation_keeps_values_that_come_back_into_range():
     assert const_value("MODULE m\nCONST X: F32 = 0.5 ^ 2147483647\n") == 0
 
 
-def test_a_huge_unit_factor_is_rounded_not_computed_out(tmp_path):
-    source = (
-        "MODULE m\nCOMPONENT C\n  INPUT a: F64@ft^1000000\n  OUTPUT y: F64@m^1000000 = 0\n"
-        "  LOOP l PERIOD 1[s]\n    y = a TO m^1000000\n  END\nEND\n"
-    )
-    done = check_in_fresh_process(tmp_path, source)
-    assert done.returncode == 0, done.stderr
-    # the exact scale is shown factored, never as a million-digit number
-    assert "convert self.a by 3^1000000*127^1000000/2^1000000/5^4000000" in done.stdout
+def test_a_unit_factor_of_thousands_of_bits_is_taken_to_100_digits():
+    # ft^300 is 0.3048^300 exactly, 6,900 bits: the factor goes on as a 100-digit decimal and the
+    # result is still the correctly rounded binary64 of the exact value
+    mpmath = pytest.importorskip("mpmath")
+    value = const_value("MODULE m\nCONST X: F64 = (1.0[ft^300] TO m^300) / 1.0[m^300]\n")
+    with mpmath.workprec(600):
+        expected = float(mpmath.mpf("0.3048") ** 300)
+    assert float(value) == expected
 
 
 @pytest.mark.parametrize(
