@@ -172,7 +172,7 @@ _CODES = (
     Code(
         "E0304",
         "POOL size not a positive constant, or index out of bounds / not provably in bounds",
-        ("ir/context.py", "ir/passes/bounds.py"),
+        ("ir/context.py", "ir/passes/bounds.py", "ir/passes/memory.py"),
     ),
     Code(
         "E0400",
