@@ -47,12 +47,12 @@ _CODES = (
     Code(
         "E0101",
         "unit mismatch in an assignment, initial value or argument",
-        ("ir/lower.py", "ir/lowering/body.py", "ir/lowering/calls.py"),
+        ("ir/lower.py", "ir/lowering/body.py", "ir/lowering/calls.py", "ir/lowering/tables.py"),
     ),
     Code(
         "E0102",
         "same dimension, different scale (the help shows the `TO` that fixes it)",
-        ("ir/lowering/rules.py",),
+        ("ir/lowering/rules.py", "ir/lowering/tables.py"),
     ),
     Code("E0103", "`TO` between different dimensions", ("ir/lowering/expressions.py",)),
     Code(
@@ -88,7 +88,7 @@ _CODES = (
     Code(
         "E0200",
         "undefined name",
-        ("ir/lower.py", "ir/lowering/calls.py", "ir/lowering/expressions.py"),
+        ("ir/context.py", "ir/lower.py", "ir/lowering/calls.py", "ir/lowering/expressions.py"),
     ),
     Code(
         "E0201",
@@ -134,19 +134,15 @@ _CODES = (
         "E0207",
         "enumeration misused: values of two ENUMs compared, arithmetic on an ENUM, an unknown "
         "enumerator",
-        (),
-        "planned",
-        "ENUM",
-        "v2",
+        ("ir/lowering/expressions.py", "ir/lowering/rules.py"),
+        since="v2",
     ),
     Code(
         "E0208",
         "TABLE malformed: breakpoints not strictly increasing, lengths differ, fewer than 2 "
         "points, non-constant entries",
-        (),
-        "planned",
-        "TABLE",
-        "v2",
+        ("ir/lowering/tables.py",),
+        since="v2",
     ),
     Code(
         "E0209",
