@@ -131,7 +131,9 @@ class Printer:
         if isinstance(t, Int):
             return Expr(str(c.value), ATOM if c.value >= 0 else UNARY)
         if isinstance(t, Enum):
-            return Expr(f"{self.enum_class(t.name)}.{enum_member(t, t.members[c.value])}", ATOM)
+            return Expr(
+                f"{self.enum_class(t.name)}.{enum_member(t, t.members[int(c.value)])}", ATOM
+            )
         assert isinstance(t, Float)  # code is generated for programs without errors
         return self.float_literal(float_const(c.value, t.bits, self.exact))
 
