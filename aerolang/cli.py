@@ -38,9 +38,12 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument(
         "-v", "--verbose", action="store_true", help="say what was checked when there is no error"
     )
+    from aerolang.backends import names as backend_names
+    from aerolang.ir.passes.pipeline import NAMES as PASS_NAMES
+
     p.add_argument(
         "--target",
-        choices=("py", "c", "fmu"),
+        choices=backend_names(),
         help="generate Python, C, or FMI 3.0 co-simulation FMUs (one per component with LOOPs)",
     )
     p.add_argument("-o", "--output", metavar="DIR", help="directory for the generated files")
@@ -68,6 +71,17 @@ def _parser() -> argparse.ArgumentParser:
         choices=("text", "json"),
         default="text",
         help="diagnostic format",
+    )
+    p.add_argument(
+        "--verify-each",
+        action="store_true",
+        help="run the IR verifier after the lowering and after every pass (a compiler check)",
+    )
+    p.add_argument(
+        "--dump-ir-after",
+        metavar="PASS",
+        choices=PASS_NAMES,
+        help=f"print the IR after one pass ({', '.join(PASS_NAMES)}) to standard output",
     )
     p.add_argument("--version", action="version", version=f"aerolangc {__version__}")
     return p
@@ -98,6 +112,8 @@ def main(argv: list[str] | None = None) -> int:
     if check_only:
         argv = argv[1:]
     args = _parser().parse_args(argv)
+    if args.dump_ir_after is not None and args.emit is None and args.target is None:
+        check_only = True  # `aerolangc FILE --dump-ir-after PASS` checks and shows that IR
     if not check_only and args.emit is None and args.target is None:
         _parser().error(
             "give --target py|c (with -o DIR), --emit ir, or use `aerolangc check FILE`"
@@ -146,7 +162,7 @@ def _guarded(fn, argv: list[str]) -> int:
 def _run(args, data: bytes, check_only: bool) -> int:
     target = None if check_only else args.target
     # an FMU is built from the C backend's output: C's restrictions apply
-    result = compile_source(data, args.file, "c" if target == "fmu" else target)
+    result = compile_source(data, args.file, "c" if target == "fmu" else target, _observer(args))
     _print_diagnostics(result, args.diagnostics)
     if not result.ok:
         return 1
@@ -196,6 +212,22 @@ def _run(args, data: bytes, check_only: bool) -> int:
     for path in written:
         print(f"wrote {path}", file=sys.stderr)
     return 0
+
+
+def _observer(args):
+    """What --verify-each and --dump-ir-after ask to see of the passes, or None."""
+    if not args.verify_each and args.dump_ir_after is None:
+        return None
+    from aerolang.compiler import verify_each
+    from aerolang.ir.printer import print_module
+
+    def observe(pass_name, module, provided, error_free) -> None:
+        if args.verify_each:
+            verify_each(pass_name, module, provided, error_free)
+        if pass_name == args.dump_ir_after:
+            sys.stdout.write(print_module(module))
+
+    return observe
 
 
 def _checked_summary(result: Compilation) -> str:

@@ -50,10 +50,13 @@ def _no_cycle_collection() -> Iterator[None]:
             gc.enable()
 
 
-def compile_source(data: bytes, path: str, target: str | None = None) -> Compilation:
-    """Check a program; `target` ("py" or "c") adds that backend's restrictions (E0400)."""
+def compile_source(
+    data: bytes, path: str, target: str | None = None, observe: pipeline.Observer | None = None
+) -> Compilation:
+    """Check a program; `target` ("py" or "c") adds that backend's restrictions (E0400);
+    `observe(pass, module, provided)` sees the IR after the lowering and after every pass."""
     with _no_cycle_collection():
-        return run_with_deep_stack(_compile, data, path, target)
+        return run_with_deep_stack(_compile, data, path, target, observe)
 
 
 @dataclass(frozen=True, slots=True)
@@ -75,7 +78,28 @@ def analyse(data: bytes, path: str, target: str | None = None, record: bool = Tr
         return run_with_deep_stack(_analyse, data, path, target, record)
 
 
-def _analyse(data: bytes, path: str, target: str | None, record: bool) -> Analysis:
+def verify_each(
+    pass_name: str, module: nodes.Module, provided: frozenset[str], error_free: bool
+) -> None:
+    """An observer: the IR verifier after the lowering and after each pass (`--verify-each`); it
+    checks an IR without errors (a module with errors may hold the error type)."""
+    from aerolang.ir.verify import VerifyError, verify_module
+
+    if not error_free:
+        return
+    try:
+        verify_module(module, scheduled="schedule" in provided)
+    except VerifyError as err:
+        raise VerifyError(f"after {pass_name}: {err}") from err
+
+
+def _analyse(
+    data: bytes,
+    path: str,
+    target: str | None,
+    record: bool,
+    observe: pipeline.Observer | None = None,
+) -> Analysis:
     diags = Diagnostics()
     source = decode(data, path, diags)
     if diags.has_errors:
@@ -86,8 +110,8 @@ def _analyse(data: bytes, path: str, target: str | None, record: bool) -> Analys
     seen = LoweringRecord() if record else None
     try:
         module = lower_module(tree, source, diags, seen)
-        pipeline.run_checks(module, diags, target)
-        if target is not None and not diags.has_errors:
+        module = pipeline.run(module, diags, target, observe)
+        if target is not None:
             from aerolang.backends import check as backend_check
 
             backend_check(module, target, diags)
@@ -96,8 +120,10 @@ def _analyse(data: bytes, path: str, target: str | None, record: bool) -> Analys
     return Analysis(source, diags, tree, module, seen)
 
 
-def _compile(data: bytes, path: str, target: str | None) -> Compilation:
-    result = _analyse(data, path, target, record=False)
+def _compile(
+    data: bytes, path: str, target: str | None, observe: pipeline.Observer | None
+) -> Compilation:
+    result = _analyse(data, path, target, record=False, observe=observe)
     ok = not result.diagnostics.has_errors
     return Compilation(result.source, result.diagnostics, result.module if ok else None)
 

@@ -173,7 +173,12 @@ _CODES = (
     Code(
         "E0400",
         "construct not supported by the chosen backend (LIST in C)",
-        ("backends/c/symbols.py", "ir/passes/backend_support.py", "ir/passes/recursion.py"),
+        (
+            "backends/c/limits.py",
+            "backends/c/symbols.py",
+            "backends/python/limits.py",
+            "ir/passes/recursion.py",
+        ),
     ),
     Code(
         "E0500",

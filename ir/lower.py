@@ -1,6 +1,8 @@
 """AST -> typed IR for a whole module: declarations first (units, CONSTs, each component's fields
 and PROC signatures), then every PROC and LOOP body, then module INSTANCEs."""
 
+from fractions import Fraction
+
 from aerolang.frontend import ast
 from aerolang.frontend.spelling import type_text
 from aerolang.ir import nodes
@@ -226,20 +228,18 @@ def _component(m: ModuleContext, info: ComponentInfo) -> nodes.Component:
     for member in info.decl.members:
         if isinstance(member, ast.ProcDecl) and info.procs.get(member.name) is not None:
             procs.append(_proc(m, info, member))
+    # in source order and not scheduled yet: the rates pass (ir/passes/rates.py) schedules them
     loops = [
         _loop(m, info, member) for member in info.decl.members if isinstance(member, ast.LoopDecl)
     ]
-    from aerolang.ir.passes.rates import schedule
-
-    ordered, base_tick = schedule(loops, m.diags)
     return nodes.Component(
         info.name,
         info.embedded,
         fields,
         instances,
         tuple(procs),
-        ordered,
-        base_tick,
+        tuple(loop for loop in loops if loop is not None),
+        None,
         info.decl.name_span,
         _component_clauses(m, info),
         tuple(t for t in info.tables.values() if t is not None),
@@ -303,7 +303,7 @@ def _proc(m: ModuleContext, info: ComponentInfo, p: ast.ProcDecl) -> nodes.Proc:
         contract.append(stmt)
     clauses = tuple(c for c in (lowerer.clause(stmt, "proc") for stmt in contract) if c is not None)
     body = lowerer.block(p.body[len(contract) :])
-    from aerolang.ir.passes.returns import always_returns
+    from aerolang.ir.lowering.returns import always_returns
 
     if sig.result is not None and not isinstance(sig.result, Error) and not always_returns(body):
         m.diags.error(
@@ -315,7 +315,8 @@ def _proc(m: ModuleContext, info: ComponentInfo, p: ast.ProcDecl) -> nodes.Proc:
     return nodes.Proc(p.name, tuple(params), sig.result, sig.unit_vars, body, p.name_span, clauses)
 
 
-def _loop(m: ModuleContext, info: ComponentInfo, loop: ast.LoopDecl):
+def _loop(m: ModuleContext, info: ComponentInfo, loop: ast.LoopDecl) -> nodes.Loop | None:
+    """A LOOP as lowered: its period evaluated, not yet scheduled (`every` 0 until the rates pass)."""
     period = m.evaluate(
         loop.period,
         None,
@@ -324,14 +325,14 @@ def _loop(m: ModuleContext, info: ComponentInfo, loop: ast.LoopDecl):
         what="a LOOP period",
         why="the schedule (base tick and rate groups) is fixed at compile time",
     )
-    seconds = None
-    if period is not None:
-        from aerolang.ir.passes.rates import period_seconds
-
-        seconds = period_seconds(period, loop.period.span, m.diags)
-    lowerer = BodyLowerer(m, info, "loop", period=period if seconds is not None else None)
+    # PERIOD in the body is the period's value; a period that is no float is refused by the
+    # rates pass (E0302), and PERIOD then has the error type (no second diagnostic)
+    usable = period is not None and isinstance(period.type, Float)
+    lowerer = BodyLowerer(m, info, "loop", period=period if usable else nodes.Const(0, ERROR))
     body = lowerer.block(loop.body)
-    return loop, period, seconds, body
+    if period is None:
+        return None
+    return nodes.Loop(loop.name, period, Fraction(0), 0, body, loop.name_span, loop.period.span)
 
 
 def _instance(m: ModuleContext, decl: ast.InstanceDecl) -> nodes.Instance | None:

@@ -353,6 +353,7 @@ class Loop:
     every: int  # runs when elapsed base ticks % every == 0
     body: Block
     span: Span
+    period_span: Span  # where the period is written
 
 
 @dataclass(frozen=True, slots=True)

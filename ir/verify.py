@@ -43,12 +43,14 @@ def _check_typed_constant(const: nodes.Const, expected: Type, where: str) -> Non
         raise VerifyError(f"{where}: constant of type {const.type}, declared {expected}")
 
 
-def verify_module(module: nodes.Module) -> None:
+def verify_module(module: nodes.Module, scheduled: bool = True) -> None:
+    """Raise VerifyError at the first broken invariant. Before the rates pass (`scheduled`
+    False) the loops are in source order with no schedule yet."""
     comps = {c.name: c for c in module.components}
     for c in module.consts:
         _check_typed_constant(c.value, c.type, f"CONST {c.name}")
     for comp in module.components:
-        _verify_declarations(comp, comps)
+        _verify_declarations(comp, comps, scheduled)
     for inst in module.instances:
         _verify_instance(inst, comps, f"INSTANCE {inst.name}")
     for comp in module.components:
@@ -60,15 +62,17 @@ def verify_module(module: nodes.Module) -> None:
                 p.body, {q.name for q in p.params}, set()
             )
         for loop in comp.loops:
-            if loop.every < 1:
+            if scheduled and loop.every < 1:
                 raise VerifyError(f"{comp.name}.{loop.name}: every must be >= 1")
             _Verifier(comp, fields, subs, procs, None).block(loop.body, set(), set())
         periods = [loop.period_seconds for loop in comp.loops]
-        if periods != sorted(periods):
+        if scheduled and periods != sorted(periods):
             raise VerifyError(f"{comp.name}: loops are not in schedule order")
 
 
-def _verify_declarations(comp: nodes.Component, comps: dict[str, nodes.Component]) -> None:
+def _verify_declarations(
+    comp: nodes.Component, comps: dict[str, nodes.Component], scheduled: bool
+) -> None:
     for f in comp.fields:
         if f.init is not None:
             element = f.type.element if isinstance(f.type, (Pool, List)) else f.type
@@ -77,7 +81,7 @@ def _verify_declarations(comp: nodes.Component, comps: dict[str, nodes.Component
         _verify_instance(inst, comps, f"{comp.name}.{inst.name}")
     for loop in comp.loops:
         check_constant(loop.period, f"{comp.name}.{loop.name} PERIOD")
-        if not isinstance(loop.period.type, Float) or loop.period_seconds <= 0:
+        if scheduled and (not isinstance(loop.period.type, Float) or loop.period_seconds <= 0):
             raise VerifyError(f"{comp.name}.{loop.name}: the period is not a positive time")
 
 

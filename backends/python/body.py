@@ -14,11 +14,11 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from aerolang.backends.python import operators
+from aerolang.backends.python.limits import PYTHON_MAX_BLOCK_DEPTH
 from aerolang.backends.python.operators import ATOM, Expr
 from aerolang.backends.python.text import string
 from aerolang.ir import nodes
 from aerolang.ir.ops import Op
-from aerolang.ir.passes.backend_support import PYTHON_MAX_BLOCK_DEPTH
 from aerolang.ir.walk import instructions
 
 EXPRESSION_INSTRS = (
@@ -41,7 +41,7 @@ MAX_NESTING = 40
 
 class NestingError(ValueError):
     """Blocks nested deeper than Python can indent: the checker reports this first (E0400, see
-    ir/passes/backend_support.py), so reaching it means the two disagree."""
+    backends/python/limits.py), so reaching it means the two disagree."""
 
 
 def temp_uses(block: nodes.Block) -> Counter:

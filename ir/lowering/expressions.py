@@ -107,6 +107,8 @@ class ExpressionLowering(LoweringHost):
         if self.period is None:
             self.error("E0200", "PERIOD is defined only inside a LOOP", e.span)
             return nodes.Const(0, ERROR)
+        if isinstance(self.period.type, Error):  # the period itself is refused (E0302)
+            return self.period
         bits = hint.bits if isinstance(hint, Float) else 32
         return nodes.Const(self.period.value, Float(bits, self.period.type.unit))
 

@@ -1,6 +1,7 @@
 """Rate groups (docs/language.md, "Rate groups"): each LOOP's period in exact seconds, the base tick (their greatest
 common divisor) and the schedule order (increasing period, ties in source order)."""
 
+from dataclasses import replace
 from fractions import Fraction
 from math import gcd, lcm
 
@@ -52,33 +53,46 @@ def _gcd(a: Fraction, b: Fraction) -> Fraction:
     return Fraction(gcd(a.numerator, b.numerator), lcm(a.denominator, b.denominator))
 
 
-def schedule(loops, diags: Diagnostics) -> tuple[tuple[nodes.Loop, ...], Fraction | None]:
-    """`loops` are (ast, period Const, seconds, body) in source order."""
+def schedule(
+    component: nodes.Component, diags: Diagnostics
+) -> tuple[tuple[nodes.Loop, ...], Fraction | None]:
+    """The component's loops (as lowered, in source order) scheduled: each with its period in
+    seconds and its `every`, in schedule order, and the base tick; a loop whose period is not a
+    positive time is dropped after E0302."""
     valid = [
-        (decl, period, seconds, body)
-        for decl, period, seconds, body in loops
-        if seconds is not None
+        (loop, seconds)
+        for loop in component.loops
+        if (seconds := period_seconds(loop.period, loop.period_span, diags)) is not None
     ]
     if not valid:
         return (), None
-    base = valid[0][2]
-    for _, _, seconds, _ in valid[1:]:
+    base = valid[0][1]
+    for _, seconds in valid[1:]:
         base = _gcd(base, seconds)
-    hyperperiod = lcm(*(int(seconds / base) for _, _, seconds, _ in valid))
+    hyperperiod = lcm(*(int(seconds / base) for _, seconds in valid))
     if hyperperiod > MAX_TICKS:
-        slowest = max(valid, key=lambda v: v[2])
+        slowest = max(valid, key=lambda v: v[1])
         diags.error(
             "E0302",
             f"the LOOP periods are too far apart: their schedule repeats only every "
             f"{hyperperiod} base ticks of {float(base):g} s (at most {MAX_TICKS})",
-            slowest[0].period.span,
+            slowest[0].period_span,
             help_(
                 "make the periods simple multiples of a common tick, e.g. 10 ms, 20 ms and 50 ms"
             ),
         )
         return (), None
-    ordered = sorted(enumerate(valid), key=lambda iv: (iv[1][2], iv[0]))
+    ordered = sorted(enumerate(valid), key=lambda iv: (iv[1][1], iv[0]))
     return tuple(
-        nodes.Loop(decl.name, period, seconds, int(seconds / base), body, decl.name_span)
-        for _, (decl, period, seconds, body) in ordered
+        replace(loop, period_seconds=seconds, every=int(seconds / base))
+        for _, (loop, seconds) in ordered
     ), base
+
+
+def run(module: nodes.Module, diags: Diagnostics, target: str | None = None) -> nodes.Module:
+    """The pass: every component scheduled."""
+    components = []
+    for comp in module.components:
+        loops, base = schedule(comp, diags)
+        components.append(replace(comp, loops=loops, base_tick_seconds=base))
+    return replace(module, components=tuple(components))

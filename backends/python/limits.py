@@ -1,9 +1,8 @@
-"""What a backend cannot express (E0400): LIST has no static-allocation C form; Python cannot
-indent blocks more than 100 levels deep nor nest more than 20 loops (recursion in C is reported by
-recursion.py)."""
+"""What the Python backend cannot express (E0400): Python cannot indent blocks more than 100 levels
+deep nor nest more than 20 loops. The backend's own limits, declared by the backend (the IR
+has no such limit; the C backend has its own, backends/c/limits.py)."""
 
 from aerolang.ir import nodes
-from aerolang.ir.types import List
 from aerolang.ir.walk import bodies
 
 from aerolang.diagnostics import Diagnostics, help_
@@ -15,30 +14,19 @@ PYTHON_MAX_BLOCK_DEPTH = 96
 PYTHON_MAX_LOOP_DEPTH = 20
 
 
-def check(module: nodes.Module, diags: Diagnostics, target: str | None) -> None:
-    if target == "c":
-        for comp in module.components:
-            for f in comp.fields:
-                if isinstance(f.type, List):
-                    diags.error(
-                        "E0400",
-                        f"the C backend does not support LIST ('{f.name}')",
-                        f.span,
-                        help_("use a POOL<T, N> with a constant size"),
-                    )
-    if target == "py":
-        for comp in module.components:
-            for _, body in bodies(comp):
-                problem = _too_deep(body, 0, 0)
-                if problem is not None:
-                    message, instr = problem
-                    diags.error(
-                        "E0400",
-                        f"the Python backend cannot {message}",
-                        instr.span,
-                        help_("move the inner blocks into a PROC; the C backend has no such limit"),
-                    )
-                    return
+def check(module: nodes.Module, diags: Diagnostics) -> None:
+    for comp in module.components:
+        for _, body in bodies(comp):
+            problem = _too_deep(body, 0, 0)
+            if problem is not None:
+                message, instr = problem
+                diags.error(
+                    "E0400",
+                    f"the Python backend cannot {message}",
+                    instr.span,
+                    help_("move the inner blocks into a PROC; the C backend has no such limit"),
+                )
+                return
 
 
 def _too_deep(block: nodes.Block, depth: int, loops: int) -> tuple[str, nodes.Instr] | None:
