@@ -40,10 +40,10 @@ class _Temps:
     def __init__(self, *blocks: nodes.Block):
         self.next = 1 + max(
             (
-                i.dest.id
+                dest.id
                 for b in blocks
                 for i in instructions(b)
-                if isinstance(getattr(i, "dest", None), nodes.Temp)
+                if isinstance(dest := getattr(i, "dest", None), nodes.Temp)
             ),
             default=0,
         )
@@ -220,7 +220,7 @@ def _fresh(block: nodes.Block, cond, temps: _Temps, span):
     renamed = [_map_operands(i, op) for i in block.body]
     final = op(cond)
 
-    def build(instrs: list) -> tuple[list, object]:
+    def build(instrs: list) -> tuple[list, nodes.Operand]:
         for k, i in enumerate(instrs):
             if (
                 isinstance(i, nodes.Load)

@@ -131,10 +131,11 @@ def _signal(
         "line": f.span.line,
     }
     if _is_enum(element):
+        enum: Any = element  # the v2 ENUM type is recognised by its fields (see _is_enum)
         entry["enum"] = {
-            "name": element.name,
-            "module": element.module,
-            "members": list(element.members),  # the value of each is its index
+            "name": enum.name,
+            "module": enum.module,
+            "members": list(enum.members),  # the value of each is its index
         }
     if spell is not None:
         entry["symbol"] = spell(comp, f)

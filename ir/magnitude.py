@@ -70,7 +70,9 @@ class Magnitude:
 
     def decades(self) -> float:
         """log10 of the scale, from the factors (the exact value may have a million digits)."""
-        return sum(float(e) * math.log10(math.pi if b == PI else b) for b, e in self.factors)
+        return sum(
+            float(e) * math.log10(math.pi if isinstance(b, str) else b) for b, e in self.factors
+        )
 
     @property
     def exact_bits(self) -> int:

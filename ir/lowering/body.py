@@ -7,6 +7,7 @@ here as each instruction is built, so each diagnostic points at the operator or 
 """
 
 from collections.abc import Callable
+from functools import partial
 from typing import TypeVar
 
 from aerolang.frontend import ast
@@ -163,6 +164,8 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules, ContractLowerin
         value = self.expr(s.value, declared)
         t = declared if declared is not None else value.type
         if declared is not None:
+            assert s.type is not None  # declared comes from it
+            type_span = s.type.span
             self.check_assignable(
                 value,
                 s.value,
@@ -170,8 +173,8 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules, ContractLowerin
                 s.value.span,
                 "E0101",
                 f"'{s.name}'",
-                lambda: [note(f"'{s.name}' is declared {self.text(s.type.span)}", s.type.span)],
-                self.text(s.type.span),
+                lambda: [note(f"'{s.name}' is declared {self.text(type_span)}", type_span)],
+                self.text(type_span),
             )
         if isinstance(t, (Pool, List)):
             self.error("E0203", "a LET cannot hold a whole POOL or LIST", s.span)
@@ -184,10 +187,11 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules, ContractLowerin
     def assign(self, s: ast.Assign) -> None:
         target = s.target
         if isinstance(target, ast.Index):
-            pool, index = self.pool_access(target)
-            if pool is None:
+            access = self.pool_access(target)
+            if access is None:
                 self.expr(s.value, None)
                 return
+            pool, index = access
             elem = pool.type.element if isinstance(pool.type, (Pool, List)) else ERROR
             if isinstance(pool, nodes.FieldRef):
                 self.check_writable(pool, target.base, s.target.span)
@@ -222,7 +226,8 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules, ContractLowerin
             lambda: self.decl_notes(target, sym),
             sym.written if sym is not None else None,
         )
-        self.emit(nodes.Copy(var, value, s.span))
+        if not isinstance(var, nodes.ConstRef):  # a write to a CONST was reported above
+            self.emit(nodes.Copy(var, value, s.span))
 
     def check_writable(self, var, target, span: Span, sym: Symbol | None = None) -> None:
         name = self.text(target.span) if hasattr(target, "span") else str(target)
@@ -268,7 +273,7 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules, ContractLowerin
     def if_(self, s: ast.If) -> None:
         branches = []
         for br in s.branches:
-            cond_block, cond = self.sub_block(lambda br=br: self.condition(br.condition))
+            cond_block, cond = self.sub_block(partial(self.condition, br.condition))
             branches.append(nodes.Branch(cond_block, cond, self.block(br.body), br.span))
         orelse = self.block(s.orelse) if s.orelse is not None else None
         self.emit(nodes.If(tuple(branches), orelse, s.span))
@@ -299,7 +304,7 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules, ContractLowerin
         if self.mode != "proc" or result is None:
             what = (
                 "a LOOP"
-                if self.mode == "loop"
+                if self.mode == "loop" or self.proc is None
                 else f"PROC '{self.proc.name}', which declares no result"
             )
             self.error(
@@ -314,6 +319,8 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules, ContractLowerin
             )
             self.emit(nodes.Return(None, s.span))
             return
+        proc = self.proc
+        assert proc is not None  # result comes from it
         self.check_assignable(
             value,
             s.value,
@@ -321,13 +328,8 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules, ContractLowerin
             s.value.span,
             "E0106",
             "the PROC's result",
-            lambda: [
-                note(
-                    f"'{self.proc.name}' is declared to return {self.proc.result_written}",
-                    self.proc.span,
-                )
-            ],
-            self.proc.result_written,
+            lambda: [note(f"'{proc.name}' is declared to return {proc.result_written}", proc.span)],
+            proc.result_written,
         )
         self.emit(nodes.Return(value, s.span))
 

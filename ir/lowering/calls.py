@@ -3,14 +3,14 @@ binding (E0204) and the unit variables of a generic PROC solved per call (ir/uni
 
 from aerolang.frontend import ast
 from aerolang.ir import builtins, nodes
-from aerolang.ir.context import ProcSig
+from aerolang.ir.context import ParamSig, ProcSig
 from aerolang.ir.lowering.host import LoweringHost
 from aerolang.ir.lowering.literals import precision_only
 from aerolang.ir.types import ERROR, I32, Enum, Error, Float, Int, List, Pool, Type
 from aerolang.ir.unify import solve_unit_variables
 from aerolang.ir.units import Unit
 
-from aerolang.diagnostics import help_, note
+from aerolang.diagnostics import Note, help_, note
 
 
 class CallLowering(LoweringHost):
@@ -121,7 +121,7 @@ class CallLowering(LoweringHost):
         if sym is None or sym.kind != "instance":
             self._not_an_instance(e.receiver, sym)
             return None, ()
-        sub = self.m.components.get(sym.component)
+        sub = self.m.components.get(sym.component) if sym.component is not None else None
         sig = sub.procs.get(e.func) if sub else None
         if sig is None and sub is not None:
             self._undefined(
@@ -196,8 +196,11 @@ class CallLowering(LoweringHost):
                     ]
                 )
         ok = True
-        for i, (param, value) in enumerate(zip(sig.params, values)):
+        lowered = [v for v in values if v is not None]
+        assert len(lowered) == len(values)  # every argument was lowered above
+        for i, (param, value) in enumerate(zip(sig.params, lowered)):
             expect = _substitute(param.type, binding)
+            assert expect is not None  # a parameter has a type
             if _has_vars(expect):
                 if isinstance(value.type, Float) and isinstance(expect, Float):
                     self.error(
@@ -208,6 +211,16 @@ class CallLowering(LoweringHost):
                     )
                     ok = False
                 continue
+
+            def param_notes(param: ParamSig = param, expect: Type = expect) -> list[Note]:
+                return [
+                    note(
+                        f"parameter '{param.name}' of '{sig.name}' is declared "
+                        f"{param.written}" + (f" = {expect}" if sig.unit_vars else ""),
+                        sig.span,
+                    )
+                ]
+
             if not self.check_assignable(
                 value,
                 args[i].value,
@@ -215,13 +228,7 @@ class CallLowering(LoweringHost):
                 args[i].span,
                 "E0101",
                 f"argument '{param.name}'",
-                lambda param=param, expect=expect: [
-                    note(
-                        f"parameter '{param.name}' of '{sig.name}' is declared "
-                        f"{param.written}" + (f" = {expect}" if sig.unit_vars else ""),
-                        sig.span,
-                    )
-                ],
+                param_notes,
                 None if sig.unit_vars else param.written,
             ):
                 ok = False
@@ -250,8 +257,8 @@ class CallLowering(LoweringHost):
         same = func in builtins.SAME_UNIT
         first_typed = next((i for i, x in enumerate(exprs) if not self.is_open(x)), None)
         if same and first_typed is not None:
-            values[first_typed] = self.expr(exprs[first_typed], hint)
-            partner = values[first_typed].type
+            first = values[first_typed] = self.expr(exprs[first_typed], hint)
+            partner = first.type
             for i, x in enumerate(exprs):
                 if values[i] is None:
                     values[i] = self.expr(x, partner)
@@ -263,10 +270,12 @@ class CallLowering(LoweringHost):
                 )  # an I32 context cannot make sqrt(4) integral: that is a type error later
             for i, x in enumerate(exprs):
                 values[i] = self.expr(x, arg_hint)
-        enum_arg = next((v.type for v in values if isinstance(v.type, Enum)), None)
+        lowered = [v for v in values if v is not None]
+        assert len(lowered) == arity  # every argument was lowered above
+        enum_arg = next((v.type for v in lowered if isinstance(v.type, Enum)), None)
         if enum_arg is not None:
             return self.enum_misuse(f"{e.func}() of", enum_arg, e.span)
-        args = [builtins.Arg(v.type, x.span, self.text(x.span)) for v, x in zip(values, exprs)]
+        args = [builtins.Arg(v.type, x.span, self.text(x.span)) for v, x in zip(lowered, exprs)]
 
         def unit_check(code, a, b, what):
             ia, ib = (next(i for i, x in enumerate(args) if x is arg) for arg in (a, b))
@@ -295,7 +304,7 @@ class CallLowering(LoweringHost):
         if isinstance(result, Error):
             return nodes.Const(0, ERROR)
         dest = self.temp(result)
-        self.emit(nodes.Call(dest, func, tuple(values), e.span))
+        self.emit(nodes.Call(dest, func, tuple(lowered), e.span))
         return dest
 
     def length(self, e: ast.Expr) -> nodes.Operand:

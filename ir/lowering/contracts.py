@@ -68,7 +68,8 @@ class ContractLowering(LoweringHost):
                 help_("RESULT is the value the PROC returns"),
             )
             return nodes.Const(0, ERROR)
-        result = self.proc.result if self.proc is not None else None
+        assert self.proc is not None  # a PROC's ENSURE is lowered with its signature
+        result = self.proc.result
         if result is None:
             self.error(
                 "E0500",

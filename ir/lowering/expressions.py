@@ -51,9 +51,10 @@ class ExpressionLowering(LoweringHost):
                 var, _ = self.variable(e)
                 return var if var is not None else nodes.Const(0, ERROR)
             case ast.Index():
-                pool, index = self.pool_access(e)
-                if pool is None:
+                access = self.pool_access(e)
+                if access is None:
                     return nodes.Const(0, ERROR)
+                pool, index = access
                 elem = pool.type.element if isinstance(pool.type, (Pool, List)) else ERROR
                 dest = self.temp(elem)
                 self.emit(nodes.Load(dest, pool, index, e.span))
@@ -79,7 +80,7 @@ class ExpressionLowering(LoweringHost):
                 return self.result_value(e)
         raise AssertionError(e)
 
-    def number(self, e: ast.Number, hint: Type | None, negated: bool = False) -> nodes.Operand:
+    def number(self, e: ast.Number, hint: Type | None, negated: bool = False) -> nodes.Const:
         value = literal_value(e.text)
         unit = None
         if e.unit is not None:
@@ -110,6 +111,7 @@ class ExpressionLowering(LoweringHost):
         if isinstance(self.period.type, Error):  # the period itself is refused (E0302)
             return self.period
         bits = hint.bits if isinstance(hint, Float) else 32
+        assert isinstance(self.period.type, Float)  # a LOOP's period is a checked time
         return nodes.Const(self.period.value, Float(bits, self.period.type.unit))
 
     def variable(self, e) -> tuple[nodes.Variable | nodes.ConstRef | None, Symbol | None]:
@@ -123,7 +125,7 @@ class ExpressionLowering(LoweringHost):
             if sym is None or sym.kind != "instance":
                 self._not_an_instance(e.base, sym)
                 return None, None
-            sub = self.m.components.get(sym.component)
+            sub = self.m.components.get(sym.component) if sym.component is not None else None
             field = sub.fields.get(e.member) if sub else None
             if field is None:
                 if sub is not None:
@@ -170,7 +172,9 @@ class ExpressionLowering(LoweringHost):
                 help_("constant expressions may use literals, CONSTs and built-in functions only"),
             )
             return None, None
-        return sym.operand, sym
+        operand = sym.operand
+        assert operand is None or isinstance(operand, (nodes.Local, nodes.FieldRef, nodes.ConstRef))
+        return operand, sym
 
     def enumerator(self, e: ast.Member) -> nodes.Const | None:
         """`Mode.A`: the constant of that enumerator (None after E0207 for an unknown one)."""
@@ -208,18 +212,18 @@ class ExpressionLowering(LoweringHost):
             *([help_(f"did you mean '{close[0]}'?")] if close else []),
         )
 
-    def pool_access(self, e: ast.Index) -> tuple[nodes.Variable | None, nodes.Operand | None]:
+    def pool_access(self, e: ast.Index) -> tuple[nodes.Variable, nodes.Operand] | None:
         pool, _ = self.variable(e.base)
         index = self.expr(e.index, I32)
         if pool is None:
-            return None, None
-        if not isinstance(pool.type, (Pool, List)):
+            return None
+        if isinstance(pool, nodes.ConstRef) or not isinstance(pool.type, (Pool, List)):
             self.error(
                 "E0203",
                 f"'{self.text(e.base.span)}' is {pool.type}, not a POOL; it cannot be indexed",
                 e.base.span,
             )
-            return None, None
+            return None
         if not isinstance(index.type, (Int, Error)):
             self.error(
                 "E0203",
@@ -318,11 +322,14 @@ class ExpressionLowering(LoweringHost):
                 )
                 return ERROR
             return I32
-        if type(lt) is not type(rt) or (isinstance(lt, Float) and lt.bits != rt.bits):
+        if type(lt) is not type(rt) or (
+            isinstance(lt, Float) and isinstance(rt, Float) and lt.bits != rt.bits
+        ):
             self.mixed_precision(e, lt, rt)
             return ERROR
         if isinstance(lt, Int):
             return BOOL if op in COMPARE else I32
+        assert isinstance(lt, Float) and isinstance(rt, Float)  # the types are equal, numbers
         if op in ("*", "/"):
             return Float(lt.bits, lt.unit * rt.unit if op == "*" else lt.unit / rt.unit)
         if not self.require_same_unit(
@@ -426,9 +433,13 @@ class ExpressionLowering(LoweringHost):
             return dest
         n = abs(int(r))
         if n == 0:
-            return nodes.Const(1, I32) if isinstance(t, Int) else nodes.Const(1, Float(t.bits))
+            if isinstance(t, Int):
+                return nodes.Const(1, I32)
+            assert isinstance(t, Float)
+            return nodes.Const(1, Float(t.bits))
         acc = self.integer_power(base, n, span)
         if r < 0:
+            assert isinstance(t, Float) and isinstance(acc.type, Float)  # 1/x^n is a float
             dest = self.temp(Float(t.bits, ONE / acc.type.unit))
             self.emit(nodes.BinOp(dest, Op.DIV, nodes.Const(1, Float(t.bits)), acc, span))
             acc = dest
@@ -436,17 +447,22 @@ class ExpressionLowering(LoweringHost):
 
     def integer_power(self, base: nodes.Operand, n: int, span: Span) -> nodes.Operand:
         """x^n by square-and-multiply, low bit first: at most 2 log2(n) multiplications."""
-        result, square = None, base
+        result: nodes.Operand | None = None
+        square = base
         while True:
             if n & 1:
                 result = square if result is None else self.multiply(result, square, span)
             n >>= 1
             if not n:
+                assert result is not None  # n >= 1
                 return result
             square = self.multiply(square, square, span)
 
     def multiply(self, a: nodes.Operand, b: nodes.Operand, span: Span) -> nodes.Temp:
-        t = Float(a.type.bits, a.type.unit * b.type.unit) if isinstance(a.type, Float) else I32
+        t: Type = I32
+        if isinstance(a.type, Float):
+            assert isinstance(b.type, Float)  # the factors of a power have one type
+            t = Float(a.type.bits, a.type.unit * b.type.unit)
         dest = self.temp(t)
         self.emit(nodes.BinOp(dest, Op.MUL, a, b, span))
         return dest

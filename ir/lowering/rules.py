@@ -26,7 +26,9 @@ class TypingRules(LoweringHost):
             )
         else:
             i_side = e.left if isinstance(lt, Int) else e.right
-            bits = rt.bits if isinstance(rt, Float) else lt.bits
+            float_side = rt if isinstance(rt, Float) else lt
+            assert isinstance(float_side, Float)  # one operand is I32, the other a float
+            bits = float_side.bits
             fix = help_(f"convert the I32 explicitly: F{bits}({self.text(i_side.span)})")
         self.error("E0203", f"'{e.op}' mixes {_kind(lt)} and {_kind(rt)}", e.op_span, fix)
 
