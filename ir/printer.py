@@ -8,7 +8,7 @@ from aerolang.ir.types import Enum
 def operand(op: nodes.Operand) -> str:
     match op:
         case nodes.Const(value=v, type=Enum() as t):
-            return f"{t.name}.{t.members[v]}"
+            return f"{t.name}.{t.members[int(v)]}"
         case nodes.Const(value=v, type=t):
             return f"{_value(v, t)}:{t}"
         case nodes.Temp(id=i):

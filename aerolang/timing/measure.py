@@ -64,6 +64,7 @@ def vectors(subject: harness.Subject) -> list[list[object]]:
             return (False, True)
         if isinstance(t, Int):
             return tuple(range(-10, 11)) if small else SPECIAL_I32
+        assert isinstance(t, Float)  # the fields measured are BOOL, I32 or floats
         return SPECIAL_F32 if t.bits == 32 else SPECIAL_F64
 
     for k, v in enumerate(subject.inputs):
@@ -122,6 +123,7 @@ def main_c(module: nodes.Module) -> str:
                 elif isinstance(v.type, Int):
                     body.append(f"        {dst} = {src};")
                 else:
+                    assert isinstance(v.type, Float)  # the fields measured are BOOL, I32 or floats
                     bits, ftype = (
                         ("uint32_t", "float32_t")
                         if v.type.bits == 32

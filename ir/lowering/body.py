@@ -226,7 +226,7 @@ class BodyLowerer(ExpressionLowering, CallLowering, TypingRules, ContractLowerin
             lambda: self.decl_notes(target, sym),
             sym.written if sym is not None else None,
         )
-        if not isinstance(var, nodes.ConstRef):  # a write to a CONST was reported above
+        if isinstance(var, (nodes.Local, nodes.FieldRef)):  # a CONST or ENUM value: reported above
             self.emit(nodes.Copy(var, value, s.span))
 
     def check_writable(self, var, target, span: Span, sym: Symbol | None = None) -> None:

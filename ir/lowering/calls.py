@@ -71,6 +71,7 @@ class CallLowering(LoweringHost):
 
     def table_call(self, e: ast.Call, want_value: bool) -> nodes.Operand:
         """`name(x)` of a TABLE of this component: one argument of its declared type."""
+        assert self.component is not None  # TABLEs are found among the component's names
         table = self.component.tables[e.func]
         if not want_value:
             self.error(

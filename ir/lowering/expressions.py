@@ -114,7 +114,9 @@ class ExpressionLowering(LoweringHost):
         assert isinstance(self.period.type, Float)  # a LOOP's period is a checked time
         return nodes.Const(self.period.value, Float(bits, self.period.type.unit))
 
-    def variable(self, e) -> tuple[nodes.Variable | nodes.ConstRef | None, Symbol | None]:
+    def variable(
+        self, e
+    ) -> tuple[nodes.Variable | nodes.ConstRef | nodes.Const | None, Symbol | None]:
         """A name or `sub.member` as an operand (None after reporting why not)."""
         if isinstance(e, ast.Member):
             sym = self.lookup(e.base.name)
@@ -352,6 +354,7 @@ class ExpressionLowering(LoweringHost):
             )
         elif op in ("==", "!="):
             enum, other = (lt, rt) if isinstance(lt, Enum) else (rt, lt)
+            assert isinstance(enum, Enum)  # one operand is an ENUM (the caller's condition)
             self.error(
                 "E0207",
                 f"an ENUM {enum.name} compared with {other}",
@@ -360,6 +363,7 @@ class ExpressionLowering(LoweringHost):
             )
         else:
             enum = lt if isinstance(lt, Enum) else rt
+            assert isinstance(enum, Enum)  # one operand is an ENUM (the caller's condition)
             self.error(
                 "E0207",
                 f"'{op}' on an ENUM ({enum.name}): only == and != apply to enumerations",

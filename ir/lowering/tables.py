@@ -33,6 +33,7 @@ def lower_table(m: ModuleContext, decl: ast.TableDecl) -> nodes.TableDef | None:
             ok = False
     if not ok:
         return None
+    assert isinstance(arg_type, Float) and isinstance(result_type, Float)  # checked just above
     if arg_type.bits != result_type.bits:
         m.diags.error(
             "E0208",
@@ -85,7 +86,7 @@ def lower_table(m: ModuleContext, decl: ast.TableDecl) -> nodes.TableDef | None:
     # IEEE subtraction of the rounded entries: the exact difference rounded once
     dxs = tuple(round_(Fraction(b) - Fraction(a)) for a, b in pairwise(rounded_x))
     dys = tuple(round_(Fraction(b) - Fraction(a)) for a, b in pairwise(rounded_y))
-    written = m.snippet(
+    signature = m.snippet(
         Span(
             decl.span.line,
             decl.span.col,
@@ -98,7 +99,7 @@ def lower_table(m: ModuleContext, decl: ast.TableDecl) -> nodes.TableDef | None:
         decl.arg,
         arg_type,
         result_type,
-        written,
+        signature,
         tuple(rounded_x),
         dxs,
         tuple(rounded_y),

@@ -216,8 +216,8 @@ class IndexRanges:
                 return r if -(2**31) <= r.lo and r.hi < 2**31 else None  # no wrap-around
             case nodes.Cast(dest=d, operand=nodes.Temp(id=t)) if isinstance(
                 d.type, Int
-            ) and isinstance(self.defs.get(t), nodes.Lookup):
-                return self.of_table_index(self.tables[self.defs[t].table])
+            ) and isinstance(lookup := self.defs.get(t), nodes.Lookup):
+                return self.of_table_index(self.tables[lookup.table])
             case nodes.Call(func=func, args=args) if BUILTINS[
                 func
             ].bounds is not None and isinstance(args[0].type, Int):
