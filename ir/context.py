@@ -228,8 +228,8 @@ class ModuleContext:
                 if p is None or q is None or (op == "/" and q == 0):
                     return None
                 # rational arithmetic, as constants of a float type compute it
-                value = semantics.binary(FROM_SOURCE[op], p, q, F64, exact=True)
-                return value if isinstance(value, Fraction | int) else None
+                result = semantics.binary(FROM_SOURCE[op], p, q, F64, exact=True)
+                return Fraction(result) if isinstance(result, Fraction | int) else None
             case ast.Name(name=name) if name in self.consts:
                 definition, _ = self.consts[name]
                 value = definition.value.value

@@ -19,7 +19,7 @@ backends and the clauses generate no code.
 from dataclasses import replace
 
 from aerolang.ir import nodes
-from aerolang.ir.ops import Op
+from aerolang.ir.ops import Builtin, Op
 from aerolang.ir.types import BOOL, I32, Pool
 from aerolang.ir.walk import instructions
 
@@ -233,7 +233,7 @@ def _fresh(block: nodes.Block, cond, temps: _Temps, span):
                 test = nodes.BinOp(high, Op.LT, i.index, nodes.Const(size, I32), i.span)
                 clamped = nodes.Call(
                     safe,
-                    "clamp",
+                    Builtin.CLAMP,
                     (i.index, nodes.Const(0, I32), nodes.Const(size - 1, I32)),
                     i.span,
                 )

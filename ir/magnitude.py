@@ -77,7 +77,9 @@ class Magnitude:
     @property
     def exact_bits(self) -> int:
         """About how many bits the exact value's numerator and denominator take together."""
-        return sum(int(abs(e) * (b.bit_length() if b != PI else 2)) for b, e in self.factors)
+        return sum(
+            int(abs(e) * (2 if isinstance(b, str) else b.bit_length())) for b, e in self.factors
+        )
 
     @property
     def rational(self) -> Fraction | None:

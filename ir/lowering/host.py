@@ -31,6 +31,9 @@ class LoweringHost:
     scopes: list[dict[str, Symbol]]
     calls: list[tuple[tuple[str, ...], str, str, Span]]  # (path, component, proc, span)
     is_open: OpenLiterals
+    constant_code: str  # the diagnostic for what a constant expression may not contain
+    constant_what: str
+    constant_why: str
 
     if TYPE_CHECKING:
         # body.BodyLowerer

@@ -225,7 +225,9 @@ class IndexRanges:
                 known = [self.of(a, depth) for a in args]
                 if all(k is None for k in known):
                     return None
-                lo, hi = BUILTINS[func].bounds(*((k or I32_RANGE).bounds for k in known))
+                bounds = BUILTINS[func].bounds
+                assert bounds is not None  # the case's guard
+                lo, hi = bounds(*((k or I32_RANGE).bounds for k in known))
                 return Interval(lo, hi)
         return None
 
