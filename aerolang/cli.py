@@ -68,9 +68,9 @@ def _parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--diagnostics",
-        choices=("text", "json"),
+        choices=("text", "json", "sarif"),
         default="text",
-        help="diagnostic format",
+        help="diagnostic format (sarif: SARIF 2.1.0 for CI code scanning)",
     )
     p.add_argument(
         "--verify-each",
@@ -100,6 +100,8 @@ def main(argv: list[str] | None = None) -> int:
         return _guarded(main_of, argv[1:])
     if argv[:1] == ["units"]:
         return _units(argv[1:])
+    if argv[:1] == ["--explain"]:
+        return _explain(argv[1:])
     if argv[:1] == ["analyze"]:
         from aerolang.timing.cli import main as analyze_main
 
@@ -243,6 +245,24 @@ def _checked_summary(result: Compilation) -> str:
     )
 
 
+def _explain(argv: list[str]) -> int:
+    from aerolang.diagnostic_codes import CODES
+    from aerolang.explain import explanation
+
+    if len(argv) != 1:
+        print("usage: aerolangc --explain CODE (such as E0102)", file=sys.stderr)
+        return 2
+    text = explanation(argv[0])
+    if text is None:
+        print(
+            f"aerolangc: no diagnostic code {argv[0]!r}; the codes are {', '.join(sorted(CODES))}",
+            file=sys.stderr,
+        )
+        return 2
+    print(text)
+    return 0
+
+
 def _units(argv: list[str]) -> int:
     from aerolang.unit_listing import render, unit_rows
 
@@ -285,6 +305,11 @@ def _print_diagnostics(result: Compilation, fmt: str) -> None:
     diags = result.diagnostics.sorted()
     if fmt == "json":
         print(render_json(diags, result.source))
+        return
+    if fmt == "sarif":
+        from aerolang.sarif import render_sarif
+
+        print(render_sarif(diags, result.source))
         return
     for d in diags[:MAX_SHOWN]:
         print(render_text(d, result.source), file=sys.stderr)
