@@ -139,6 +139,18 @@ class ExpressionLowering(LoweringHost):
                 return None, None
             if self.m.record is not None:
                 self.m.record.names.append((e.member_span, e.member, field.symbol))
+            if self.mode == "const":  # a sub-instance's field is no constant either
+                self.error(
+                    self.constant_code,
+                    f"'{e.base.name}.{e.member}' is a {field.kind}, but {self.constant_what} "
+                    "must be a constant",
+                    e.span,
+                    *([note(self.constant_why)] if self.constant_why else []),
+                    help_(
+                        "constant expressions may use literals, CONSTs and built-in functions only"
+                    ),
+                )
+                return None, None
             return nodes.FieldRef((e.base.name,), e.member, field.kind, field.type), field.symbol
         sym = self.lookup(e.name)
         if sym is not None and self.m.record is not None:
