@@ -36,7 +36,8 @@ def evaluate_block(
         if not isinstance(instr, semantics.COMPUTATIONS):
             raise NotConstant(f"{type(instr).__name__.lower()} is not allowed in a constant")
         values[instr.dest.id] = semantics.evaluate(instr, value, exact=True)
-    assert isinstance(result.type, (Float, Int, Bool, Enum))  # a constant is a scalar
+    if not isinstance(result.type, (Float, Int, Bool, Enum)):  # an error already reported
+        raise NotConstant(f"its type is {result.type}")
     final = semantics.settle(value(result))
     if isinstance(result.type, Float) and isinstance(final, float) and math.isfinite(final):
         final = Fraction(final)

@@ -6,7 +6,7 @@ contains."""
 
 from aerolang.ir import nodes
 from aerolang.ir.consteval import NotConstant, evaluate_block
-from aerolang.ir.types import List
+from aerolang.ir.types import Error, List
 from aerolang.ir.walk import bodies, instructions
 
 from aerolang.diagnostics import Diagnostics, help_, note
@@ -107,6 +107,8 @@ def _list_inside(name: str, comps, seen: set[str]) -> tuple[str, nodes.Field] | 
 
 
 def _constant_bounds(loop: nodes.For, consts) -> bool:
+    if any(isinstance(bound.type, Error) for bound in (loop.start, loop.stop)):
+        return True  # a bound that is already an error (an undefined name) is not reported again
     try:
         for bound in (loop.start, loop.stop):
             evaluate_block(list(loop.bounds_block.body), bound, consts)

@@ -332,3 +332,15 @@ def test_a_unit_variable_under_a_cube_is_solved_exactly():
         "  LOOP l PERIOD 10[ms]\n    y = pick(x, w)\n  END\nEND\n"
     )
     assert errors(program) == []
+
+
+def test_embedded_for_bound_of_an_undefined_pool_is_one_diagnostic(tmp_path):
+    """Found by the front-end fuzzer: `len(buf)` of an undeclared POOL as a FOR bound in @EMBEDDED
+    code stopped the embedded check's constant evaluation with an internal error (exit 3)."""
+    code, out = check(
+        tmp_path,
+        "@EMBEDDED\nMODULE m\nCOMPONENT C\n  OUTPUT y: F32 = 0\n  LOOP l PERIOD 1[s]\n"
+        "    FOR i IN 0..len(buf)\n      y = 1.0\n    END\n  END\nEND\n",
+    )
+    assert code == 1 and "error[E0200]: undefined name 'buf'" in out
+    assert "internal compiler error" not in out and "E0303" not in out

@@ -1,4 +1,4 @@
-"""The SMT semantics (aerolang/verify/semantics.py) against the reference interpreter, operation by
+"""The SMT semantics (aerolang/verify/semantics.py) against the reference semantics (ir/semantics.py), operation by
 operation on random and special operands; the range facts of the portable functions against the
 implementations; and the interval analysis against concrete runs."""
 
@@ -8,7 +8,8 @@ import struct
 
 import pytest
 import z3
-from aerolang.ir import interpreter, nodes, portable_math
+from aerolang.ir import interpreter, nodes, portable_math, semantics
+from aerolang.ir.ops import Builtin, Op
 from aerolang.ir.types import F32, F64, I32
 
 from aerolang.verify import semantics as sem
@@ -68,7 +69,7 @@ def test_float_operations_match_the_interpreter(op, t):
     values = floats(rng, 12, t.bits)
     for x in values:
         for y in rng.sample(values, 8):
-            want = interpreter.binop(op, x, y, t)
+            want = semantics.binary(Op(op), x, y, t)
             got_term = sem.binop(op, sem.constant(x, t), sem.constant(y, t), t)
             got = z3.is_true(z3.simplify(got_term)) if isinstance(want, bool) else smt(got_term, t)
             assert same(want, got), (op, x, y, want, got)
@@ -78,7 +79,7 @@ def test_float_operations_match_the_interpreter(op, t):
 def test_i32_operations_match_the_interpreter(op):
     for x in INTS:
         for y in INTS:
-            want = interpreter.binop(op, x, y, I32)
+            want = semantics.binary(Op(op), x, y, I32)
             term = sem.binop(op, z3.BitVecVal(x, 32), z3.BitVecVal(y, 32), I32)
             got = z3.is_true(z3.simplify(term)) if isinstance(want, bool) else smt(term, I32)
             assert want == got, (op, x, y)
@@ -93,7 +94,7 @@ def test_builtins_match_the_interpreter(func):
     arity = {"min": 2, "max": 2, "clamp": 3}.get(func, 1)
     for _ in range(200):
         args = [rng.choice(values) for _ in range(arity)]
-        want = interpreter.builtin(func, args, F32)
+        want = semantics.call(Builtin(func), args, F32)
         term = sem.builtin(
             func, [sem.constant(a, F32) for a in args], [F32] * arity, sem.Functions()
         )
@@ -103,15 +104,11 @@ def test_builtins_match_the_interpreter(func):
 
 def test_casts_match_the_interpreter():
     for x in floats(random.Random(3), 30, 32) + [2147483520.0, 2147483648.0, -2147483648.0, 2.9e9]:
-        want = interpreter.cast(x, F32, I32)
+        want = semantics.cast(x, F32, I32)
         assert smt(sem.cast(sem.constant(x, F32), F32, I32), I32) == want, x
-        assert same(
-            interpreter.cast(x, F64, F32), smt(sem.cast(sem.constant(x, F64), F64, F32), F32)
-        )
+        assert same(semantics.cast(x, F64, F32), smt(sem.cast(sem.constant(x, F64), F64, F32), F32))
     for i in INTS:
-        assert same(
-            interpreter.cast(i, I32, F32), smt(sem.cast(z3.BitVecVal(i, 32), I32, F32), F32)
-        )
+        assert same(semantics.cast(i, I32, F32), smt(sem.cast(z3.BitVecVal(i, 32), I32, F32), F32))
 
 
 @pytest.mark.parametrize("name", sorted(sem.FUNCTION_RANGES))
