@@ -22,7 +22,7 @@ import sys
 import tempfile
 import tomllib
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
@@ -515,10 +515,9 @@ def fly(
     scenario: JSBSimScenario,
     progress: Callable[[float], None] | None = None,
 ) -> JSBSimResult:
-    _jsbsim()
     # The binding needs the aircraft's properties, so a first model is loaded to check it; the
     # flight uses one built with the final dt.
-    probe = make_fdm(dataclasses_replace(scenario, trim=False), MAX_JSBSIM_DT)
+    probe = make_fdm(replace(scenario, trim=False), MAX_JSBSIM_DT)
     binding = bind(controller, scenario, probe)
     del probe
     substeps = substeps_for(binding.base_tick_s, scenario.substeps)
@@ -589,12 +588,6 @@ def fly(
     if progress is not None:
         progress(1.0)
     return JSBSimResult(columns, rows, stopped, len(rows))
-
-
-def dataclasses_replace(obj, **changes):
-    import dataclasses
-
-    return dataclasses.replace(obj, **changes)
 
 
 # --- plots and the command line ------------------------------------------------------------------
